@@ -1,0 +1,33 @@
+"""Run-wide settings: the fast mode switch.
+
+``OMNIPROOF_FAST=1`` in the environment (or ``omniproof verify --fast``) makes sampling and
+simulation checks use smaller sample counts and shorter horizons.  The code path is the same and
+every check still asserts its claim; only the amount of evidence changes, and each result says
+which sizes it used.
+"""
+
+from __future__ import annotations
+
+import os
+
+__all__ = ["fast_mode", "set_fast_mode", "pick"]
+
+_override: bool | None = None
+
+
+def fast_mode() -> bool:
+    """True when fast mode is on (``set_fast_mode`` wins over ``OMNIPROOF_FAST``)."""
+    if _override is not None:
+        return _override
+    return os.environ.get("OMNIPROOF_FAST", "").strip().lower() in {"1", "true", "yes", "on"}
+
+
+def set_fast_mode(on: bool | None) -> None:
+    """Force fast mode on or off (``None`` returns control to the environment variable)."""
+    global _override
+    _override = on
+
+
+def pick(full, fast):
+    """Return ``fast`` in fast mode, else ``full`` (for sample counts and horizons)."""
+    return fast if fast_mode() else full

@@ -1,0 +1,175 @@
+"""The control laws: eq. (9) (unconstrained) and eq. (15) (the "spatial vector" construction).
+
+Eq. (9), with constant or time-varying gains::
+
+    v_x   = v_xr cos(theta_e) + k_x x_e
+    v_y   = v_yr cos(theta_e) + k_y y_e
+    omega = omega_r + k_t (v_xr y_e - v_yr x_e) sin(theta_e)/theta_e + k_theta theta_e
+
+Sec. 3.2 writes it as OE = OA + AB + BC + CD + DE (eq. 11), with B = OA + AB =
+``(v_xr c, v_yr c, omega_B)``, ``c = cos(theta_e)``, ``omega_B = omega_r + k_t (v_xr y_e - v_yr x_e) sinc(theta_e)``.
+The construction moves from B along v_x toward the boundary point M, from C along v_y toward N, and
+from D along omega toward P, by the fractions eta_1(|x_e|), eta_2(|y_e|), eta_3(|theta_e|).
+
+``variant="derived"`` is that construction on the octahedron ``|v_x| + |v_y| + d|omega| <= V``::
+
+    v_x   = v_xr c + eta_1 [sign(x_e)(V - |v_yr c| - d|omega_B|) - v_xr c]
+    v_y   = v_yr c + eta_2 [sign(y_e)(V - |v_x|    - d|omega_B|) - v_yr c]
+    omega = omega_B + eta_3 [sign(theta_e)(V - |v_x| - |v_y|)/d - omega_B]
+    k_x = (v_x - v_xr c)/x_e,  k_y = (v_y - v_yr c)/y_e,  k_theta = (omega - omega_B)/theta_e
+
+``variant="printed"`` is eq. (15) exactly as the text prints it: ``d[omega_B]`` without the absolute
+value in v_x and v_y, ``eta_2(|theta_e|)`` in omega, and the printed
+``k_theta = eta_3 [sign(theta_e)(V - |v_x| - |v_y|)/d - omega_B]`` (no division by theta_e).
+A gain whose error is exactly zero multiplies zero and is reported as 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._validate import check_choice, check_finite_array, check_positive
+from .eta import EtaFunction, get_eta
+
+__all__ = ["ControlResult", "control", "control_eq9", "sinc", "VARIANTS"]
+
+VARIANTS = ("derived", "printed")
+
+
+def sinc(x: np.ndarray) -> np.ndarray:
+    """``sin(x)/x`` with the value 1 at ``x = 0`` exactly (Sec. 3.1); unnormalised, unlike ``np.sinc``."""
+    x = np.asarray(x, dtype=float)
+    out = np.ones_like(x)
+    np.divide(np.sin(x), x, out=out, where=x != 0)
+    return out
+
+
+def _safe_div(num: np.ndarray, den: np.ndarray) -> np.ndarray:
+    out = np.zeros(np.broadcast_shapes(np.shape(num), np.shape(den)))
+    np.divide(num, den, out=out, where=den != 0)
+    return out
+
+
+@dataclass(frozen=True)
+class ControlResult:
+    """Inputs and gains of the control law.
+
+    Attributes
+    ----------
+    vx, vy, omega : numpy.ndarray
+        Robot inputs (v_x, v_y, omega).
+    kx, ky, k_theta : numpy.ndarray
+        The time-varying gains of eq. (9) that the law realises (printed formula for k_theta in the
+        printed variant).
+    omega_B : numpy.ndarray
+        Third coordinate of the point B = OA + AB of eq. (11).
+    load_B : numpy.ndarray
+        Octahedron load of B; the construction needs ``load_B < 1`` (claim ``eq13-chain``).
+    """
+
+    vx: np.ndarray
+    vy: np.ndarray
+    omega: np.ndarray
+    kx: np.ndarray
+    ky: np.ndarray
+    k_theta: np.ndarray
+    omega_B: np.ndarray
+    load_B: np.ndarray
+
+
+def _control_core(xe, ye, te, vxr, vyr, wr, V, d, kt, eta1, eta2, eta3, variant):
+    """Unvalidated arrays-in, arrays-out law (the simulators call this in their inner loop)."""
+    c = np.cos(te)
+    ax = vxr * c
+    ay = vyr * c
+    wB = wr + kt * (vxr * ye - vyr * xe) * sinc(te)
+    dwB = d * np.abs(wB) if variant == "derived" else d * wB
+    vx = ax + eta1(np.abs(xe)) * (np.sign(xe) * (V - np.abs(ay) - dwB) - ax)
+    vy = ay + eta2(np.abs(ye)) * (np.sign(ye) * (V - np.abs(vx) - dwB) - ay)
+    eta_w = eta3 if variant == "derived" else eta2
+    dP = np.sign(te) * (V - np.abs(vx) - np.abs(vy)) / d - wB
+    omega = wB + eta_w(np.abs(te)) * dP
+    kx = _safe_div(vx - ax, xe)
+    ky = _safe_div(vy - ay, ye)
+    if variant == "derived":
+        kth = _safe_div(omega - wB, te)
+    else:
+        kth = eta3(np.abs(te)) * dP
+    load_B = (np.abs(ax) + np.abs(ay) + d * np.abs(wB)) / V
+    return vx, vy, omega, kx, ky, kth, wB, load_B
+
+
+def control(
+    xe: np.ndarray,
+    ye: np.ndarray,
+    theta_e: np.ndarray,
+    vxr: np.ndarray,
+    vyr: np.ndarray,
+    wr: np.ndarray,
+    *,
+    V: float,
+    d: float,
+    kt: float,
+    eta: str | EtaFunction = "tanh",
+    eta1: str | EtaFunction | None = None,
+    eta2: str | EtaFunction | None = None,
+    eta3: str | EtaFunction | None = None,
+    variant: str = "derived",
+) -> ControlResult:
+    """Constrained tracking law of Sec. 3.2 (eq. 15), vectorised over broadcastable arrays.
+
+    Parameters
+    ----------
+    xe, ye, theta_e : array_like
+        Tracking errors of eq. (6).
+    vxr, vyr, wr : array_like
+        Reference inputs of eq. (4); they must lie strictly inside the octahedron
+        (eq. 5 for some eps > 0), else ValueError.
+    V, d, kt : float
+        Wheel-speed limit, lever arm ``d = L_x + L_y``, and the constant gain k_t; all > 0.
+    eta : str or callable
+        Default for eta_1, eta_2, eta_3 (``"tanh"``, ``"rational"``, ``"exp"`` or a function);
+        ``eta1``/``eta2``/``eta3`` override it one by one.
+    variant : {"derived", "printed"}
+        The construction as derived (default) or eq. (15) exactly as printed.
+
+    Returns
+    -------
+    ControlResult
+    """
+    V = check_positive("V", V)
+    d = check_positive("d", d)
+    kt = check_positive("kt", kt)
+    variant = check_choice("variant", variant, VARIANTS)
+    arrays = {}
+    for name, val in (("xe", xe), ("ye", ye), ("theta_e", theta_e), ("vxr", vxr), ("vyr", vyr), ("wr", wr)):
+        arrays[name] = check_finite_array(name, val)
+    try:
+        np.broadcast_shapes(*(a.shape for a in arrays.values()))
+    except ValueError:
+        shapes = ", ".join(f"{k}{v.shape}" for k, v in arrays.items())
+        raise ValueError(f"xe, ye, theta_e, vxr, vyr, wr must have broadcastable shapes; got {shapes}") from None
+    ref_load = (np.abs(arrays["vxr"]) + np.abs(arrays["vyr"]) + d * np.abs(arrays["wr"])) / V
+    if np.any(ref_load >= 1.0):
+        j = int(np.argmax(ref_load))
+        raise ValueError(
+            "vxr, vyr, wr must satisfy eq. (5), (|vxr| + |vyr| + d|wr|)/V <= 1 - eps with eps > 0; "
+            f"got load {ref_load.ravel()[j]:.6g} at sample {j}"
+        )
+    e1 = get_eta(eta1 if eta1 is not None else eta, "eta1")
+    e2 = get_eta(eta2 if eta2 is not None else eta, "eta2")
+    e3 = get_eta(eta3 if eta3 is not None else eta, "eta3")
+    out = _control_core(*arrays.values(), V, d, kt, e1, e2, e3, variant)
+    return ControlResult(*out)
+
+
+def control_eq9(xe, ye, theta_e, vxr, vyr, wr, *, kx, ky, k_theta, kt) -> ControlResult:
+    """Unconstrained law (9) with given gains (any broadcastable arrays); no input limit applies."""
+    xe, ye, te, vxr, vyr, wr = (np.asarray(a, dtype=float) for a in (xe, ye, theta_e, vxr, vyr, wr))
+    c = np.cos(te)
+    wB = wr + kt * (vxr * ye - vyr * xe) * sinc(te)
+    kx, ky, kth = (np.broadcast_to(np.asarray(k, dtype=float), np.broadcast_shapes(xe.shape, te.shape)) for k in (kx, ky, k_theta))
+    nan = np.full_like(wB, np.nan)
+    return ControlResult(vxr * c + kx * xe, vyr * c + ky * ye, wB + kth * te, kx, ky, kth, wB, nan)

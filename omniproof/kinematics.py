@@ -1,0 +1,89 @@
+"""Kinematics of the four-wheel omnidirectional robot: paper eq. (1), (2) and (4).
+
+Eq. (1) (robot) and eq. (4) (reference) share one form::
+
+    d/dt (x, y, theta) = R(theta) (v_x, v_y, omega),   R(theta) = [[cos, -sin, 0], [sin, cos, 0], [0, 0, 1]]
+
+Eq. (2) maps the body velocity to the four wheel speeds, with ``d = L_x + L_y``::
+
+    (v_1w, v_2w, v_3w, v_4w) = W(d) (v_x, v_y, omega),
+    W(d) = [[1, -1, -d], [1, 1, d], [1, 1, -d], [1, -1, d]]
+
+The module offers both a symbolic (sympy) and a numeric (numpy) form of each.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import sympy as sp
+
+from ._validate import check_finite_array, check_positive
+
+__all__ = [
+    "rotation",
+    "kinematic_model",
+    "wheel_matrix",
+    "wheel_speeds",
+    "body_to_world",
+    "octahedron_vertices",
+]
+
+
+def rotation(theta: sp.Expr) -> sp.Matrix:
+    """Rotation R(theta) of eq. (1)/(4), body frame to world frame, as a sympy 3x3 matrix.
+
+    Parameters
+    ----------
+    theta : sympy expression
+        Heading angle.
+    """
+    c, s = sp.cos(theta), sp.sin(theta)
+    return sp.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def kinematic_model(theta: sp.Expr, vx: sp.Expr, vy: sp.Expr, omega: sp.Expr) -> sp.Matrix:
+    """Right-hand side of eq. (1): (xdot, ydot, thetadot) = R(theta) (v_x, v_y, omega)."""
+    return rotation(theta) * sp.Matrix([vx, vy, omega])
+
+
+def wheel_matrix(d: sp.Expr | float) -> sp.Matrix:
+    """Matrix W(d) of eq. (2): wheel speeds = W(d) (v_x, v_y, omega), as a sympy matrix."""
+    return sp.Matrix([[1, -1, -d], [1, 1, d], [1, 1, -d], [1, -1, d]])
+
+
+def wheel_speeds(vx: np.ndarray, vy: np.ndarray, omega: np.ndarray, *, d: float) -> np.ndarray:
+    """Wheel speeds of eq. (2) for broadcastable arrays of body velocities.
+
+    ``v_1w = v_x - v_y - d omega``, ``v_2w = v_x + v_y + d omega``,
+    ``v_3w = v_x + v_y - d omega``, ``v_4w = v_x - v_y + d omega``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(4,) + broadcast shape``; row ``i - 1`` is ``v_iw``.
+    """
+    d = check_positive("d", d)
+    vx = check_finite_array("vx", vx)
+    vy = check_finite_array("vy", vy)
+    omega = check_finite_array("omega", omega)
+    vx, vy, omega = np.broadcast_arrays(vx, vy, omega)
+    dw = d * omega
+    return np.stack([vx - vy - dw, vx + vy + dw, vx + vy - dw, vx - vy + dw])
+
+
+def body_to_world(theta: np.ndarray, vx: np.ndarray, vy: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """Numeric eq. (1): world-frame rates (xdot, ydot, thetadot), shape ``(3,) + broadcast shape``."""
+    theta, vx, vy, omega = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (theta, vx, vy, omega)))
+    c, s = np.cos(theta), np.sin(theta)
+    return np.stack([c * vx - s * vy, s * vx + c * vy, omega])
+
+
+def octahedron_vertices(*, V: float, d: float) -> np.ndarray:
+    """The six vertices of the admissible-input octahedron of eq. (3) in (v_x, v_y, omega) space.
+
+    ``(+-V, 0, 0)``, ``(0, +-V, 0)``, ``(0, 0, +-V/d)``; shape ``(6, 3)``.
+    """
+    V = check_positive("V", V)
+    d = check_positive("d", d)
+    w = V / d
+    return np.array([[V, 0, 0], [-V, 0, 0], [0, V, 0], [0, -V, 0], [0, 0, w], [0, 0, -w]], dtype=float)
