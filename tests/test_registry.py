@@ -1,0 +1,49 @@
+"""The claim registry: verdicts follow the computed evidence; every claim is well-formed."""
+
+from __future__ import annotations
+
+import pytest
+
+from omniproof.claims import METHODS, VERDICTS, Outcome, decide, registry
+
+
+def test_decide_verified_when_printed_holds():
+    assert decide(True, "ok").verdict == "verified"
+
+
+def test_decide_corrected_needs_the_derived_form():
+    out = decide(False, "printed fails", corrected_holds=True, corrected="the derived form")
+    assert out.verdict == "corrected" and out.corrected == "the derived form"
+    with pytest.raises(ValueError, match="corrected must name"):
+        decide(False, "printed fails", corrected_holds=True)
+
+
+def test_decide_refuted_needs_a_counterexample():
+    assert decide(False, "fails", counterexample={"x": 1.0}).verdict == "refuted"
+    with pytest.raises(ValueError, match="counterexample"):
+        decide(False, "fails", corrected_holds=False)
+
+
+def test_decide_inconclusive_when_undecided():
+    assert decide(None, "timeout").verdict == "inconclusive"
+    assert decide(False, "no derived form, no counterexample").verdict == "inconclusive"
+
+
+def test_outcome_rejects_unknown_verdicts():
+    with pytest.raises(ValueError, match="verdict must be one of"):
+        Outcome("proved-ish", "x")
+
+
+def test_every_registered_claim_is_well_formed():
+    reg = registry()
+    assert len(reg) >= 20
+    for cid, c in reg.items():
+        assert cid == c.id and c.statement.strip(), cid
+        assert c.method in METHODS, cid
+        assert c.section.strip(), cid
+    assert set(VERDICTS) == {"verified", "corrected", "refuted", "inconclusive"}
+
+
+def test_claim_ids_carry_the_paper_numbering():
+    for cid in registry():
+        assert cid.startswith(("eq", "sec", "mc-")), cid
