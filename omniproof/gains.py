@@ -23,7 +23,15 @@ import numpy as np
 
 from ._validate import check_open_interval, check_positive
 
-__all__ = ["lyapunov", "kt_closed_form", "kt_from_bound", "kt_alpha_inside", "validate_kt_params"]
+__all__ = [
+    "lyapunov",
+    "kt_closed_form",
+    "kt_from_bound",
+    "kt_alpha_inside",
+    "eq13_residual",
+    "alpha_inside_residual",
+    "validate_kt_params",
+]
 
 
 def lyapunov(xe: np.ndarray, ye: np.ndarray, theta_e: np.ndarray, *, kt: float) -> np.ndarray:
@@ -33,8 +41,17 @@ def lyapunov(xe: np.ndarray, ye: np.ndarray, theta_e: np.ndarray, *, kt: float) 
     return 0.5 * (xe * xe + ye * ye + te * te / kt)
 
 
-def validate_kt_params(xe0, ye0, theta_e0, d, eps, alpha, mu) -> tuple[float, ...]:
-    """Validate the arguments of the k_t formulas; return them as floats."""
+def validate_kt_params(
+    xe0: float, ye0: float, theta_e0: float, d: float, eps: float, alpha: float, mu: float
+) -> tuple[float, ...]:
+    """Validate the arguments of the k_t formulas (eq. 13, 14); return them as floats.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter, its value and the allowed range: x_e0, y_e0, theta_e0 finite; d > 0;
+        0 < eps < 1; alpha > 0; 0 < mu < 1 (the conditions stated with eq. 5 and eq. 13).
+    """
     vals = []
     for name, v in (("xe0", xe0), ("ye0", ye0), ("theta_e0", theta_e0)):
         try:
@@ -95,3 +112,29 @@ def kt_alpha_inside(xe0: float, ye0: float, theta_e0: float, *, d: float, eps: f
     B = 2.0 * d * d * b
     C = me * me
     return 2.0 * C / (B + math.sqrt(B * B + 4.0 * A * C))
+
+
+def eq13_residual(
+    kt: float, xe0: float, ye0: float, theta_e0: float, *, d: float, eps: float, alpha: float, mu: float
+) -> float:
+    """Residual of eq. (13) as printed: ``k_t (2 d sqrt(V(0)) + alpha) - mu eps``, V(0) by eq. (10).
+
+    Zero exactly when ``kt`` solves eq. (13); :func:`kt_from_bound` returns that root.
+    """
+    kt = check_positive("kt", kt)
+    xe0, ye0, te0, d, eps, alpha, mu = validate_kt_params(xe0, ye0, theta_e0, d, eps, alpha, mu)
+    V0 = 0.5 * (xe0 * xe0 + ye0 * ye0 + te0 * te0 / kt)
+    return kt * (2.0 * d * math.sqrt(V0) + alpha) - mu * eps
+
+
+def alpha_inside_residual(
+    kt: float, xe0: float, ye0: float, theta_e0: float, *, d: float, eps: float, alpha: float, mu: float
+) -> float:
+    """Residual of ``k_t = mu eps / (2 d sqrt(V(0) + alpha))``: ``2 d k_t sqrt(V(0) + alpha) - mu eps``.
+
+    Zero exactly when ``kt`` solves the equation the closed form (eq. 14) solves (claim ``eq14``).
+    """
+    kt = check_positive("kt", kt)
+    xe0, ye0, te0, d, eps, alpha, mu = validate_kt_params(xe0, ye0, theta_e0, d, eps, alpha, mu)
+    V0 = 0.5 * (xe0 * xe0 + ye0 * ye0 + te0 * te0 / kt)
+    return 2.0 * d * kt * math.sqrt(V0 + alpha) - mu * eps

@@ -1,0 +1,522 @@
+"""Symbolic derivation of the k_t bound of Sec. 3.2: eq. (13), its closed form (called eq. 14 here), and
+the value of Sec. 4.
+
+Eq. (13) as printed, with V(0) of eq. (10) at t = 0::
+
+    k_t = mu eps / (2 d sqrt(V(0)) + alpha),   V(0) = (x_e(0)^2 + y_e(0)^2 + theta_e(0)^2 / k_t) / 2
+
+is implicit (V(0) contains k_t).  With ``a = x_e(0)^2 + y_e(0)^2`` and ``b = theta_e(0)^2``:
+
+* ``f(k) = k (2 d sqrt(V(0)) + alpha) = 2 d sqrt((a k^2 + b k)/2) + alpha k`` is strictly increasing on
+  k > 0 from 0 to infinity, so (13) has exactly one root, and it lies in ``(0, mu eps / alpha]``
+  (in the open interval when the initial errors are not all zero);
+* on ``0 < k <= mu eps / alpha`` (13) is equivalent to the quadratic
+  ``(2 d^2 a - alpha^2) k^2 + (2 d^2 b + 2 alpha mu eps) k - mu^2 eps^2 = 0``.
+
+The closed form printed after (13)::
+
+    k_t = (-theta_e(0)^2 d + sqrt(theta_e(0)^4 d^2 + 2 (a + 2 alpha) mu^2 eps^2)) / (2 (a + 2 alpha) d)
+
+is the positive root of ``2 d^2 (a + 2 alpha) k^2 + 2 d^2 b k - mu^2 eps^2 = 0``, i.e. of
+``k_t = mu eps / (2 d sqrt(V(0) + alpha))`` (alpha inside the root), not of (13).  Both choices keep
+``2 d k_t sqrt(V(0)) < mu eps``, the step of the chain of Sec. 3.2 that uses (13).
+
+Sec. 4: reference ``x_r = 0.75 sin(2 pi t/45)``, ``y_r = sin(4 pi t/45)``, ``theta_r = pi cos(pi t/16)/4``,
+initial pose ``(-0.5, 0.2, 0)``; ``V = 2, d = 0.7, eps = 0.01, alpha = 1, mu = 0.99``; printed
+``k_t = 1.6203e-04``.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+import z3
+
+from . import gains
+from .kinematics import rotation
+from .smt import ProofResult, prove
+
+__all__ = [
+    "KtSymbols",
+    "KtDerivation",
+    "Sec4Kt",
+    "SEC4_PARAMS",
+    "SEC4_PRINTED_KT",
+    "kt_symbols",
+    "lyapunov0",
+    "derive_kt",
+    "eq13_uniqueness_proofs",
+    "alpha_inside_guarantee_proof",
+    "sec4_initial_errors",
+    "sec4_kt",
+    "round_sig",
+    "random_kt_points",
+]
+
+#: Parameters of Sec. 4 (V = 2 m/s is the wheel-speed limit; not used by k_t).
+SEC4_PARAMS: dict[str, float] = {"d": 0.7, "eps": 0.01, "alpha": 1.0, "mu": 0.99}
+#: The value printed in Sec. 4, as a string with its printed precision.
+SEC4_PRINTED_KT = "1.6203e-04"
+
+
+@dataclass(frozen=True)
+class KtSymbols:
+    """sympy symbols of the k_t derivation: initial errors (real), parameters and k (positive)."""
+
+    xe0: sp.Symbol
+    ye0: sp.Symbol
+    theta_e0: sp.Symbol
+    d: sp.Symbol
+    eps: sp.Symbol
+    alpha: sp.Symbol
+    mu: sp.Symbol
+    k: sp.Symbol
+
+    @property
+    def a(self) -> sp.Expr:
+        """``a = x_e(0)^2 + y_e(0)^2``."""
+        return self.xe0**2 + self.ye0**2
+
+    @property
+    def b(self) -> sp.Expr:
+        """``b = theta_e(0)^2``."""
+        return self.theta_e0**2
+
+
+@functools.cache
+def kt_symbols() -> KtSymbols:
+    """The symbols used throughout (cached so every expression shares them)."""
+    xe0, ye0, te0 = sp.symbols("x_e0 y_e0 theta_e0", real=True)
+    d, eps, alpha, mu, k = sp.symbols("d varepsilon alpha mu k_t", positive=True)
+    return KtSymbols(xe0, ye0, te0, d, eps, alpha, mu, k)
+
+
+def lyapunov0(S: KtSymbols, k: sp.Expr | None = None) -> sp.Expr:
+    """V(0) of eq. (10): ``(x_e(0)^2 + y_e(0)^2 + theta_e(0)^2 / k_t) / 2`` (k_t = ``k`` if given)."""
+    k = S.k if k is None else k
+    return (S.xe0**2 + S.ye0**2 + S.theta_e0**2 / k) / 2
+
+
+@dataclass(frozen=True)
+class KtDerivation:
+    """Results of the symbolic derivation (each ``*_ok`` is computed by sympy simplification).
+
+    Attributes
+    ----------
+    eq13 : sympy.Eq
+        Eq. (13) as printed, ``k_t = mu eps / (2 d sqrt(V(0)) + alpha)``.
+    quadratic13 : sympy.Expr
+        ``(2 d^2 a - alpha^2) k^2 + (2 d^2 b + 2 alpha mu eps) k - mu^2 eps^2`` (eq. 13 squared).
+    quadratic13_ok : bool
+        ``4 d^2 k^2 V(0) - (mu eps - alpha k)^2 - quadratic13`` simplifies to 0.
+    root13 : sympy.Expr
+        ``2 C / (B + sqrt(B^2 + 4 A C))``, the root of quadratic13 in ``(0, mu eps / alpha]``.
+    root13_ok : bool
+        root13 annuls quadratic13 (checked with ``sqrt(D)^2 = D``) and equals ``(-B + sqrt(D)) / (2A)``.
+    g_at_bound : sympy.Expr
+        quadratic13 at ``k = mu eps / alpha``: ``2 d^2 mu eps (a mu eps + b alpha) / alpha^2 >= 0``.
+    g_at_bound_ok : bool
+        That simplification holds (with g(0) = -mu^2 eps^2 < 0 it brackets a root).
+    f_derivative : sympy.Expr
+        ``d/dk [k (2 d sqrt(V(0)) + alpha)]``, positive on k > 0 (monotonicity, uniqueness).
+    f_derivative_positive : bool
+        sympy finds the derivative positive on k > 0 in each case a > 0 / a = 0, b > 0 / b = 0 (the z3
+        lemma ``eq13-monotone`` proves the same without cases).
+    closed_form : sympy.Expr
+        The printed closed form (eq. 14).
+    quadratic14 : sympy.Expr
+        ``2 d^2 (a + 2 alpha) k^2 + 2 d^2 b k - mu^2 eps^2 = 4 d^2 k^2 (V(0) + alpha) - mu^2 eps^2``.
+    quadratic14_ok : bool
+        That identity simplifies to 0.
+    closed_form_solves_alpha_inside : bool
+        quadratic14 at the closed form simplifies to 0 (with ``sqrt(D)^2 = D``).
+    closed_form_solves_eq13_symbolically : bool
+        quadratic13 at the closed form simplifies to 0 (expected False).
+    """
+
+    eq13: sp.Eq
+    quadratic13: sp.Expr
+    quadratic13_ok: bool
+    root13: sp.Expr
+    root13_ok: bool
+    g_at_bound: sp.Expr
+    g_at_bound_ok: bool
+    f_derivative: sp.Expr
+    f_derivative_positive: bool
+    closed_form: sp.Expr
+    quadratic14: sp.Expr
+    quadratic14_ok: bool
+    closed_form_solves_alpha_inside: bool
+    closed_form_solves_eq13_symbolically: bool
+
+
+def _root_annuls(A: sp.Expr, B: sp.Expr, C: sp.Expr, num_sign: int = 1) -> bool:
+    """True if ``(-B + sqrt(D)) / (2A)`` annuls ``A k^2 + B k - C`` with ``D = B^2 + 4AC`` (sqrt(D) as a symbol t)."""
+    t = sp.Symbol("t_sqrtD", positive=True)
+    r = (-B + num_sign * t) / (2 * A)
+    val = sp.expand(sp.together(A * r**2 + B * r - C) * 4 * A)
+    val = sp.expand(val.subs(t**2, B**2 + 4 * A * C))
+    return sp.simplify(val) == 0
+
+
+@functools.cache
+def derive_kt() -> KtDerivation:
+    """Run the symbolic derivation of eq. (13) -> quadratic -> root, and of the closed form (eq. 14).
+
+    Returns
+    -------
+    KtDerivation
+    """
+    S = kt_symbols()
+    a, b, d, k, alpha, me = S.a, S.b, S.d, S.k, S.alpha, S.mu * S.eps
+    V0 = lyapunov0(S)
+    eq13 = sp.Eq(k, me / (2 * d * sp.sqrt(V0) + alpha))
+    # k (2 d sqrt(V0) + alpha) = mu eps  <=>  2 d k sqrt(V0) = mu eps - alpha k; square (valid for k <= mu eps/alpha).
+    A13 = 2 * d**2 * a - alpha**2
+    B13 = 2 * d**2 * b + 2 * alpha * me
+    C13 = me**2
+    quadratic13 = A13 * k**2 + B13 * k - C13
+    quadratic13_ok = sp.simplify(sp.expand(4 * d**2 * k**2 * V0 - (me - alpha * k) ** 2) - quadratic13) == 0
+    D13 = B13**2 + 4 * A13 * C13
+    root13 = 2 * C13 / (B13 + sp.sqrt(D13))
+    root_std = (-B13 + sp.sqrt(D13)) / (2 * A13)
+    # (-B + sqrt D)(B + sqrt D) = D - B^2 = 4AC, so the two forms agree wherever A != 0.
+    root13_ok = (
+        _root_annuls(A13, B13, C13)
+        and sp.simplify(sp.expand((root_std - root13) * 2 * A13 * (B13 + sp.sqrt(D13)))) == 0
+    )
+    g_at_bound = sp.factor(sp.expand(quadratic13.subs(k, me / alpha)))
+    g_expected = 2 * d**2 * me * (a * me + b * alpha) / alpha**2
+    g_at_bound_ok = sp.simplify(g_at_bound - g_expected) == 0
+    f = 2 * d * sp.sqrt((a * k**2 + b * k) / 2) + alpha * k
+    f_check = sp.simplify(sp.expand(f**2) - sp.expand((k * (2 * d * sp.sqrt(V0) + alpha)) ** 2)) == 0
+    f_derivative = sp.simplify(sp.diff(f, k))
+    # Positivity of f' on k > 0 in the four cases a > 0 or a = 0, b > 0 or b = 0 (a, b as fresh symbols).
+    ap, bp = sp.symbols("a_p b_p", positive=True)
+    cases = [(ap, bp), (ap, 0), (0, bp), (0, 0)]
+    fp = [sp.simplify(sp.diff(2 * d * sp.sqrt((ca * k**2 + cb * k) / 2) + alpha * k, k)) for ca, cb in cases]
+    f_derivative_positive = bool(f_check and all(e.is_positive for e in fp))
+    A14 = 2 * d**2 * (a + 2 * alpha)
+    B14 = 2 * d**2 * b
+    closed_form = (-(S.theta_e0**2) * d + sp.sqrt(S.theta_e0**4 * d**2 + 2 * (a + 2 * alpha) * me**2)) / (
+        2 * (a + 2 * alpha) * d
+    )
+    quadratic14 = A14 * k**2 + B14 * k - C13
+    quadratic14_ok = sp.simplify(sp.expand(4 * d**2 * k**2 * (V0 + alpha) - C13) - quadratic14) == 0
+    # The printed closed form is (-B14 + sqrt(D14)) / (2 A14): same sqrt after pulling out 2d.
+    D14 = B14**2 + 4 * A14 * C13
+    same_form = sp.simplify(closed_form - (-B14 + sp.sqrt(D14)) / (2 * A14)) == 0
+    closed_form_solves_alpha_inside = bool(same_form and _root_annuls(A14, B14, C13))
+    q13_at_cf = sp.simplify(quadratic13.subs(k, closed_form))
+    closed_form_solves_eq13_symbolically = q13_at_cf == 0
+    return KtDerivation(
+        eq13,
+        quadratic13,
+        bool(quadratic13_ok),
+        root13,
+        bool(root13_ok),
+        g_at_bound,
+        bool(g_at_bound_ok),
+        f_derivative,
+        f_derivative_positive,
+        closed_form,
+        quadratic14,
+        bool(quadratic14_ok),
+        closed_form_solves_alpha_inside,
+        bool(closed_form_solves_eq13_symbolically),
+    )
+
+
+def _z3_params() -> dict[str, z3.ArithRef]:
+    names = ("a", "b", "d", "eps", "alpha", "mu")
+    return {n: z3.Real(n) for n in names}
+
+
+def _z3_param_assumptions(p: dict[str, z3.ArithRef]) -> list[z3.BoolRef]:
+    return [
+        p["a"] >= 0,
+        p["b"] >= 0,
+        p["d"] > 0,
+        p["eps"] > 0,
+        p["eps"] < 1,
+        p["alpha"] > 0,
+        p["mu"] > 0,
+        p["mu"] < 1,
+    ]
+
+
+def eq13_uniqueness_proofs(timeout_ms: int = 20_000) -> tuple[ProofResult, ...]:
+    """z3 lemmas: eq. (13) has exactly one root, it lies in ``(0, mu eps/alpha]``, and it solves the quadratic.
+
+    With ``a = x_e(0)^2 + y_e(0)^2 >= 0``, ``b = theta_e(0)^2 >= 0`` and ``s = sqrt(V(0))`` given by
+    ``s >= 0, 2 k s^2 = a k + b`` (eq. 10 times 2k):
+
+    1. ``eq13-monotone``: with ``u_i = k_i s_i`` (``u_i >= 0``, ``2 u_i^2 = a k_i^2 + b k_i``),
+       ``0 < k_1 < k_2`` implies ``2 d u_1 + alpha k_1 < 2 d u_2 + alpha k_2``: f is strictly increasing,
+       so (13) has at most one root.
+    2. ``eq13-u-is-ks``: ``u = k s`` satisfies ``2 u^2 = a k^2 + b k`` (the substitution used in 1).
+    3. ``eq13-root-bound``: a root ``k > 0`` of (13) satisfies ``k <= mu eps/alpha``, and ``k < mu eps/alpha``
+       when ``a + b > 0``.
+    4. ``eq13-squaring``: for ``0 < k <= mu eps/alpha`` the quadratic ``(2d^2 a - alpha^2) k^2 +
+       (2 d^2 b + 2 alpha mu eps) k - mu^2 eps^2 = 0`` implies (13) (the converse is the squaring itself).
+    5. ``eq13-root-in-interval``: ``r = 2C/(B + t)``, ``t = sqrt(B^2 + 4AC)`` lies in ``(0, mu eps/alpha]`` and
+       annuls the quadratic; with 4 it solves (13) (existence).
+
+    Returns
+    -------
+    tuple of ProofResult
+    """
+    p = _z3_params()
+    a, b, d, eps, alpha, mu = (p[n] for n in ("a", "b", "d", "eps", "alpha", "mu"))
+    base = _z3_param_assumptions(p)
+    me = mu * eps
+    out = []
+    k1, k2, u1, u2 = z3.Reals("k1 k2 u1 u2")
+    viol = z3.And(
+        *base,
+        k1 > 0,
+        k2 > k1,
+        u1 >= 0,
+        u2 >= 0,
+        2 * u1 * u1 == a * k1 * k1 + b * k1,
+        2 * u2 * u2 == a * k2 * k2 + b * k2,
+        2 * d * u1 + alpha * k1 >= 2 * d * u2 + alpha * k2,
+    )
+    out.append(
+        prove(
+            "eq13-monotone",
+            viol,
+            {**p, "k1": k1, "k2": k2, "u1": u1, "u2": u2},
+            statement="0 < k1 < k2 => f(k1) < f(k2), f(k) = k (2 d sqrt(V(0)) + alpha)",
+            timeout_ms=timeout_ms,
+        )
+    )
+    k, s, u = z3.Reals("k s u")
+    viol = z3.And(*base, k > 0, s >= 0, 2 * k * s * s == a * k + b, u == k * s, 2 * u * u != a * k * k + b * k)
+    out.append(
+        prove(
+            "eq13-u-is-ks",
+            viol,
+            {**p, "k": k, "s": s},
+            statement="u = k sqrt(V(0)) satisfies 2 u^2 = a k^2 + b k",
+            timeout_ms=timeout_ms,
+        )
+    )
+    eq13 = k * (2 * d * s + alpha) == me
+    viol = z3.And(
+        *base,
+        k > 0,
+        s >= 0,
+        2 * k * s * s == a * k + b,
+        eq13,
+        z3.Or(k > me / alpha, z3.And(a + b > 0, k >= me / alpha)),
+    )
+    out.append(
+        prove(
+            "eq13-root-bound",
+            viol,
+            {**p, "k": k, "s": s},
+            statement="root k > 0 of (13) => k <= mu eps/alpha, and k < mu eps/alpha when a + b > 0",
+            timeout_ms=timeout_ms,
+        )
+    )
+    A = 2 * d * d * a - alpha * alpha
+    B = 2 * d * d * b + 2 * alpha * me
+    C = me * me
+    viol = z3.And(
+        *base,
+        k > 0,
+        k <= me / alpha,
+        s >= 0,
+        2 * k * s * s == a * k + b,
+        A * k * k + B * k - C == 0,
+        z3.Not(eq13),
+    )
+    out.append(
+        prove(
+            "eq13-squaring",
+            viol,
+            {**p, "k": k, "s": s},
+            statement="0 < k <= mu eps/alpha and quadratic(k) = 0 => (13)",
+            timeout_ms=timeout_ms,
+        )
+    )
+    r, t = z3.Reals("r t")
+    viol = z3.And(
+        *base,
+        t >= 0,
+        t * t == B * B + 4 * A * C,
+        r * (B + t) == 2 * C,
+        z3.Or(r <= 0, r > me / alpha, A * r * r + B * r - C != 0),
+    )
+    out.append(
+        prove(
+            "eq13-root-in-interval",
+            viol,
+            {**p, "r": r, "t": t},
+            statement="r = 2C/(B + sqrt(B^2 + 4AC)) is in (0, mu eps/alpha] and annuls the quadratic",
+            timeout_ms=timeout_ms,
+        )
+    )
+    return tuple(out)
+
+
+def alpha_inside_guarantee_proof(timeout_ms: int = 20_000) -> ProofResult:
+    """z3: ``k_t = mu eps / (2 d sqrt(V(0) + alpha))`` with alpha > 0 implies ``2 d k_t sqrt(V(0)) < mu eps``.
+
+    ``s = sqrt(V(0))``, ``w = sqrt(V(0) + alpha)`` are given by ``s, w >= 0``, ``s^2 = V0``, ``w^2 = V0 + alpha``
+    with ``V0 >= 0``; the hypothesis is ``2 d k w = mu eps``.
+    """
+    p = _z3_params()
+    d, eps, alpha, mu = (p[n] for n in ("d", "eps", "alpha", "mu"))
+    k, s, w, V0 = z3.Reals("k s w V0")
+    viol = z3.And(
+        *_z3_param_assumptions(p),
+        k > 0,
+        V0 >= 0,
+        s >= 0,
+        w >= 0,
+        s * s == V0,
+        w * w == V0 + alpha,
+        2 * d * k * w == mu * eps,
+        2 * d * k * s >= mu * eps,
+    )
+    return prove(
+        "eq14-guarantee",
+        viol,
+        {"d": d, "eps": eps, "alpha": alpha, "mu": mu, "k": k, "V0": V0},
+        statement="2 d k_t sqrt(V(0) + alpha) = mu eps, alpha > 0 => 2 d k_t sqrt(V(0)) < mu eps",
+        timeout_ms=timeout_ms,
+    )
+
+
+def sec4_initial_errors() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """Exact (x_e(0), y_e(0), theta_e(0)) of Sec. 4 by eq. (6).
+
+    Reference at t = 0: ``x_r = 0.75 sin(0) = 0``, ``y_r = sin(0) = 0``, ``theta_r = pi cos(0)/4 = pi/4``;
+    pose ``(x, y, theta) = (-1/2, 1/5, 0)``; eq. (6): ``(x_e, y_e, theta_e) = R(theta)^T (x_r - x, y_r - y,
+    theta_r - theta)``.
+    """
+    t = sp.Symbol("t", real=True)
+    xr = sp.Rational(3, 4) * sp.sin(2 * sp.pi * t / 45)
+    yr = sp.sin(4 * sp.pi * t / 45)
+    thr = sp.pi * sp.cos(sp.pi * t / 16) / 4
+    x, y, th = sp.Rational(-1, 2), sp.Rational(1, 5), sp.Integer(0)
+    diff = sp.Matrix([xr - x, yr - y, thr - th]).subs(t, 0)
+    e = rotation(th).T * diff
+    return tuple(sp.nsimplify(sp.simplify(v)) if v.is_rational else sp.simplify(v) for v in e)
+
+
+def round_sig(x: float, sig: int) -> float:
+    """``x`` rounded to ``sig`` significant digits."""
+    if x == 0 or not math.isfinite(x):
+        return x
+    return float(f"{x:.{sig - 1}e}")
+
+
+@dataclass(frozen=True)
+class Sec4Kt:
+    """k_t of Sec. 4 by both formulas, compared with the printed value to its printed precision.
+
+    Attributes
+    ----------
+    xe0, ye0, theta_e0 : str
+        Exact initial errors by eq. (6) (sympy strings).
+    closed_form : float
+        The closed form (eq. 14) at the Sec. 4 data, 30-digit sympy evaluation.
+    eq13_root : float
+        The root of eq. (13) as printed, 30-digit sympy evaluation.
+    closed_form_numpy, eq13_root_numpy : float
+        The same from :mod:`omniproof.gains` (float route).
+    printed : str
+        ``"1.6203e-04"``.
+    sig_digits : int
+        Significant digits of the printed value (5).
+    closed_form_matches, eq13_matches : bool
+        Whether each value rounded to ``sig_digits`` equals the printed value.
+    eq13_residual_of_closed_form : float
+        ``k (2 d sqrt(V(0)) + alpha) - mu eps`` at the closed-form value (non-zero: it does not solve 13).
+    alpha_inside_residual_of_closed_form : float
+        ``2 d k sqrt(V(0) + alpha) - mu eps`` at the closed-form value (zero to rounding).
+    margin_closed_form, margin_eq13 : float
+        ``mu eps - 2 d k sqrt(V(0))`` for each value (> 0: the chain's step (13) holds for both).
+    """
+
+    xe0: str
+    ye0: str
+    theta_e0: str
+    closed_form: float
+    eq13_root: float
+    closed_form_numpy: float
+    eq13_root_numpy: float
+    printed: str
+    sig_digits: int
+    closed_form_matches: bool
+    eq13_matches: bool
+    eq13_residual_of_closed_form: float
+    alpha_inside_residual_of_closed_form: float
+    margin_closed_form: float
+    margin_eq13: float
+
+
+@functools.cache
+def sec4_kt() -> Sec4Kt:
+    """Reproduce Sec. 4's ``k_t = 1.6203e-04`` from its initial pose and parameters (both formulas)."""
+    S = kt_symbols()
+    der = derive_kt()
+    xe0, ye0, te0 = sec4_initial_errors()
+    P = {k: sp.nsimplify(v) for k, v in SEC4_PARAMS.items()}
+    subs = {S.xe0: xe0, S.ye0: ye0, S.theta_e0: te0, S.d: P["d"], S.eps: P["eps"], S.alpha: P["alpha"], S.mu: P["mu"]}
+    cf = der.closed_form.subs(subs)
+    r13 = der.root13.subs(subs)
+    V0 = lyapunov0(S)
+    me = P["mu"] * P["eps"]
+
+    def num(e: sp.Expr) -> float:
+        return float(sp.N(e, 30))
+
+    res13 = (S.k * (2 * S.d * sp.sqrt(V0) + S.alpha) - S.mu * S.eps).subs(subs)
+    resin = (2 * S.d * S.k * sp.sqrt(V0 + S.alpha) - S.mu * S.eps).subs(subs)
+    margin = (me - 2 * S.d * S.k * sp.sqrt(V0)).subs(subs)
+    mant = SEC4_PRINTED_KT.split("e")[0].replace("-", "").replace(".", "").lstrip("0")
+    sig = len(mant)
+    printed = float(SEC4_PRINTED_KT)
+    cf_v, r13_v = num(cf), num(r13)
+    fargs = (float(xe0), float(ye0), float(te0))
+    return Sec4Kt(
+        str(xe0),
+        str(ye0),
+        str(te0),
+        cf_v,
+        r13_v,
+        gains.kt_closed_form(*fargs, **SEC4_PARAMS),
+        gains.kt_from_bound(*fargs, **SEC4_PARAMS),
+        SEC4_PRINTED_KT,
+        sig,
+        round_sig(cf_v, sig) == printed,
+        round_sig(r13_v, sig) == printed,
+        num(res13.subs(S.k, cf)),
+        num(resin.subs(S.k, cf)),
+        num(margin.subs(S.k, cf)),
+        num(margin.subs(S.k, r13)),
+    )
+
+
+def random_kt_points(n: int, seed: int) -> np.ndarray:
+    """Seeded random (x_e0, y_e0, theta_e0, d, eps, alpha, mu) rows inside the allowed ranges."""
+    rng = np.random.default_rng(seed)
+    return np.column_stack(
+        [
+            rng.uniform(-2, 2, n),
+            rng.uniform(-2, 2, n),
+            rng.uniform(-np.pi, np.pi, n),
+            rng.uniform(0.1, 2, n),
+            rng.uniform(0.01, 0.99, n),
+            rng.uniform(0.05, 3, n),
+            rng.uniform(0.01, 0.99, n),
+        ]
+    )

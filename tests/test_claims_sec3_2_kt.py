@@ -1,0 +1,102 @@
+"""Verdicts of the claims of omniproof.claims.sec3_2_kt (eq. 12, 13, 14, the chain after 13, Sec. 4's k_t)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from omniproof import gains
+from omniproof.claims import registry
+
+EXPECTED = {
+    "eq12": "verified",
+    "eq13-implicit": "verified",
+    "eq14": "corrected",
+    "sec4-kt": "verified",
+    "eq13-chain-1": "verified",
+    "eq13-chain-2": "verified",
+    "eq13-chain-3": "verified",
+    "eq13-chain-4": "verified",
+    "eq13-chain-5": "verified",
+    "eq13-chain-6": "verified",
+    "eq13-B-inside": "verified",
+}
+
+
+def test_claims_registered_with_methods():
+    reg = registry()
+    for cid in EXPECTED:
+        assert cid in reg, cid
+        assert reg[cid].section in {"3.2", "4"}
+        assert reg[cid].assumptions, cid
+    assert reg["eq14"].method == "symbolic identity"
+    assert reg["sec4-kt"].method == "text consistency"
+    assert all(reg[f"eq13-chain-{n}"].method == "solver proof" for n in range(1, 7))
+
+
+@pytest.mark.parametrize(("cid", "verdict"), EXPECTED.items())
+def test_claim_verdict(claim_result, cid, verdict):
+    r = claim_result(cid)
+    assert r.error is None, r.error
+    assert r.verdict == verdict, r.evidence
+
+
+@pytest.mark.parametrize("cid", [c for c in EXPECTED if c not in {"sec4-kt"}])
+def test_claim_reports_solver_times(claim_result, cid):
+    r = claim_result(cid)
+    times = r.data["solver_seconds"]
+    assert times and all(isinstance(t, float) and t >= 0 for t in times.values())
+    assert "solver s" in r.details
+
+
+def test_eq14_counterexample_replays(claim_result):
+    """The printed closed form does not solve (13): the stored Sec. 4 numbers replay through gains.eq13_residual."""
+    ce = claim_result("eq14").counterexample
+    kw = {k: ce[k] for k in ("d", "eps", "alpha", "mu")}
+    k = gains.kt_closed_form(ce["x_e0"], ce["y_e0"], ce["theta_e0"], **kw)
+    assert k == ce["k_t_closed_form"]
+    res = gains.eq13_residual(k, ce["x_e0"], ce["y_e0"], ce["theta_e0"], **kw)
+    assert res == pytest.approx(ce["eq13_residual"], rel=1e-12)
+    assert abs(res) > 1e-5
+    assert abs(gains.alpha_inside_residual(k, ce["x_e0"], ce["y_e0"], ce["theta_e0"], **kw)) < 1e-15
+    assert "alpha inside the root" in claim_result("eq14").corrected
+
+
+def test_sec4_kt_numbers(claim_result):
+    """paper Sec. 4: k_t = 1.6203e-04 (closed form 1.62033e-04; eq. 13 as printed 1.57017e-04)."""
+    d = claim_result("sec4-kt").data
+    assert (d["xe0"], d["ye0"], d["theta_e0"]) == ("1/2", "-1/5", "pi/4")
+    assert f"{d['kt_closed_form']:.5e}" == "1.62033e-04"
+    assert f"{d['kt_eq13']:.5e}" == "1.57017e-04"
+    assert d["closed_form_matches"] and not d["eq13_matches"]
+    assert d["margin_closed_form"] > 0 and d["margin_eq13"] > 0
+
+
+def test_eq13_implicit_data(claim_result):
+    d = claim_result("eq13-implicit").data
+    assert d["numeric"]["max_rel_residual"] < 1e-9
+    assert 0 < d["numeric"]["min_k_over_bound"] <= d["numeric"]["max_k_over_bound"] < 1
+    assert math.isclose(d["sec4_root"], 1.57017e-04, rel_tol=5e-6)
+
+
+def test_eq13_chain_2_without_reference_bound(claim_result):
+    d = claim_result("eq13-chain-2").data
+    assert d["without_vbound"]["status"] == "counterexample"
+    rep = d["without_vbound"]["replay"]
+    assert rep["sinc_term"] > rep["bound"] and rep["reference_load"] > 1
+    assert d["sinc_bound"]["holds"]
+
+
+def test_eq13_chain_5_with_closed_form(claim_result):
+    assert claim_result("eq13-chain-5").data["with_eq14"] == "proved"
+
+
+def test_eq13_B_inside_sampling(claim_result):
+    d = claim_result("eq13-B-inside").data
+    assert {s["kt_rule"] for s in d["samples"]} == {"eq13", "eq14"}
+    assert all(s["max_load_B"] < 1 and s["max_excess_over_T5"] <= 0 for s in d["samples"])
+
+
+def test_eq12_printed_eq5_does_not_imply(claim_result):
+    assert claim_result("eq12").data["printed_eq5_status"] == "counterexample"

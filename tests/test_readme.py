@@ -1,0 +1,27 @@
+"""README.md: the Quickstart has the two commands CI runs, and the claims table says what the
+checks compute (regenerate with `python tools/claims_table.py`)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from omniproof.claims import registry
+
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text()
+
+
+def test_quickstart_has_the_two_commands_and_ci_runs_the_test_one():
+    quick = README.split("## Quickstart", 1)[1].split("\n## ", 1)[0]
+    cmds = re.findall(r"^python3 tasks\.py (\w+)", quick, re.M)
+    assert cmds == ["verify", "test"]
+    assert "python3 tasks.py test" in (ROOT / ".ci" / "run").read_text()
+
+
+def test_claims_table_lists_every_claim_with_its_computed_verdict(claim_result):
+    rows = dict(re.findall(r"^\| `([^`]+)` \| [^|]+ \| \*\*(\w+)\*\* \|", README, re.M))
+    reg = registry()
+    assert list(rows) == list(reg), "README claims table is stale: run python tools/claims_table.py"
+    for cid, verdict in rows.items():
+        assert claim_result(cid).verdict == verdict, cid
