@@ -26,6 +26,7 @@ __all__ = [
     "wheel_speeds",
     "body_to_world",
     "octahedron_vertices",
+    "so3_residuals",
 ]
 
 
@@ -87,3 +88,12 @@ def octahedron_vertices(*, V: float, d: float) -> np.ndarray:
     d = check_positive("d", d)
     w = V / d
     return np.array([[V, 0, 0], [-V, 0, 0], [0, V, 0], [0, -V, 0], [0, 0, w], [0, 0, -w]], dtype=float)
+
+
+def so3_residuals(R: sp.Matrix) -> tuple[sp.Matrix, sp.Expr]:
+    """Symbolic test that ``R`` is a rotation (eq. 1): ``(simplify(R^T R - I), simplify(det R - 1))``.
+
+    Both are zero exactly when ``R`` is in SO(3); for :func:`rotation` they simplify to zero for every theta.
+    """
+    n = R.shape[0]
+    return sp.simplify(R.T * R - sp.eye(n)), sp.simplify(R.det() - 1)
