@@ -22,6 +22,15 @@ from D along omega toward P, by the fractions eta_1(|x_e|), eta_2(|y_e|), eta_3(
 value in v_x and v_y, ``eta_2(|theta_e|)`` in omega, and the printed
 ``k_theta = eta_3 [sign(theta_e)(V - |v_x| - |v_y|)/d - omega_B]`` (no division by theta_e).
 A gain whose error is exactly zero multiplies zero and is reported as 0.
+
+Reading of the printed parentheses: (15) prints v_x as
+``eta_1(|x_e|)[sign(x_e)(V - |v_yr cos| - d[omega_B] - v_xr cos]`` with one "(" never closed.  It is
+read as ``[sign(x_e)(V - |v_yr c| - d[omega_B]) - v_xr c]``: this is ``BM`` (M - B), the reading the
+text's ``BC = eta_1 BM`` requires; the other reading, ``sign(x_e)(V - ... - v_xr c)``, does not put M
+on the boundary when ``x_e < 0`` and ``v_xr c != 0`` (see :mod:`omniproof.construction`).
+
+The construction needs B strictly inside the octahedron (``load_B < 1``, ensured by eq. 13);
+then the derived inputs satisfy eq. (3) (claim ``eq15-inside``).
 """
 
 from __future__ import annotations
@@ -80,21 +89,29 @@ class ControlResult:
 
 
 def _control_core(xe, ye, te, vxr, vyr, wr, V, d, kt, eta1, eta2, eta3, variant):
-    """Unvalidated arrays-in, arrays-out law (the simulators call this in their inner loop)."""
+    """Unvalidated arrays-in, arrays-out law (the simulators call this in their inner loop).
+
+    Returns the tuple ``(vx, vy, omega, kx, ky, k_theta, omega_B, load_B)`` (the fields of
+    :class:`ControlResult`, in order).  Each gain is the step of the construction divided by its
+    error (``BC / x_e``, ``CD / y_e``, ``DE / theta_e``), 0 where the error is exactly 0.
+    """
     c = np.cos(te)
     ax = vxr * c
     ay = vyr * c
     wB = wr + kt * (vxr * ye - vyr * xe) * sinc(te)
     dwB = d * np.abs(wB) if variant == "derived" else d * wB
-    vx = ax + eta1(np.abs(xe)) * (np.sign(xe) * (V - np.abs(ay) - dwB) - ax)
-    vy = ay + eta2(np.abs(ye)) * (np.sign(ye) * (V - np.abs(vx) - dwB) - ay)
+    step_x = eta1(np.abs(xe)) * (np.sign(xe) * (V - np.abs(ay) - dwB) - ax)  # BC = eta_1 BM
+    vx = ax + step_x
+    step_y = eta2(np.abs(ye)) * (np.sign(ye) * (V - np.abs(vx) - dwB) - ay)  # CD = eta_2 CN
+    vy = ay + step_y
+    dP = np.sign(te) * (V - np.abs(vx) - np.abs(vy)) / d - wB  # DP (third coordinate)
     eta_w = eta3 if variant == "derived" else eta2
-    dP = np.sign(te) * (V - np.abs(vx) - np.abs(vy)) / d - wB
-    omega = wB + eta_w(np.abs(te)) * dP
-    kx = _safe_div(vx - ax, xe)
-    ky = _safe_div(vy - ay, ye)
+    step_w = eta_w(np.abs(te)) * dP  # DE = eta_3 DP (printed: eta_2)
+    omega = wB + step_w
+    kx = _safe_div(step_x, xe)
+    ky = _safe_div(step_y, ye)
     if variant == "derived":
-        kth = _safe_div(omega - wB, te)
+        kth = _safe_div(step_w, te)
     else:
         kth = eta3(np.abs(te)) * dP
     load_B = (np.abs(ax) + np.abs(ay) + d * np.abs(wB)) / V
@@ -138,6 +155,13 @@ def control(
     Returns
     -------
     ControlResult
+        Every field an array of the broadcast shape of the six inputs.
+
+    Raises
+    ------
+    ValueError
+        For ``V, d, kt <= 0``, non-finite or unbroadcastable arrays, an unknown ``variant``, an eta
+        that breaks the properties of Sec. 3.2, or a reference that breaks eq. (5).
     """
     V = check_positive("V", V)
     d = check_positive("d", d)
@@ -162,14 +186,20 @@ def control(
     e2 = get_eta(eta2 if eta2 is not None else eta, "eta2")
     e3 = get_eta(eta3 if eta3 is not None else eta, "eta3")
     out = _control_core(*arrays.values(), V, d, kt, e1, e2, e3, variant)
-    return ControlResult(*out)
+    return ControlResult(*(np.array(a, dtype=float) for a in np.broadcast_arrays(*out)))
 
 
 def control_eq9(xe, ye, theta_e, vxr, vyr, wr, *, kx, ky, k_theta, kt) -> ControlResult:
-    """Unconstrained law (9) with given gains (any broadcastable arrays); no input limit applies."""
-    xe, ye, te, vxr, vyr, wr = (np.asarray(a, dtype=float) for a in (xe, ye, theta_e, vxr, vyr, wr))
+    """Unconstrained law (9) with given gains (any broadcastable arrays); no input limit applies.
+
+    ``v_x = v_xr cos(theta_e) + k_x x_e``, ``v_y = v_yr cos(theta_e) + k_y y_e``,
+    ``omega = omega_r + k_t (v_xr y_e - v_yr x_e) sin(theta_e)/theta_e + k_theta theta_e`` (eq. 9).
+    ``load_B`` is returned as NaN (no octahedron is involved).
+    """
+    xe, ye, te, vxr, vyr, wr, kx, ky, kth = np.broadcast_arrays(
+        *(np.asarray(a, dtype=float) for a in (xe, ye, theta_e, vxr, vyr, wr, kx, ky, k_theta))
+    )
     c = np.cos(te)
     wB = wr + kt * (vxr * ye - vyr * xe) * sinc(te)
-    kx, ky, kth = (np.broadcast_to(np.asarray(k, dtype=float), np.broadcast_shapes(xe.shape, te.shape)) for k in (kx, ky, k_theta))
     nan = np.full_like(wB, np.nan)
     return ControlResult(vxr * c + kx * xe, vyr * c + ky * ye, wB + kth * te, kx, ky, kth, wB, nan)

@@ -2,11 +2,15 @@
 
 The paper states only three properties of eta: ``eta(x) in [0, 1]`` for ``x in [0, inf)``,
 eta non-decreasing, and ``eta(0) = 0``, ``eta(inf) = 1``.  It never says which eta its simulation
-used.  omniproof ships three admissible choices and checks any user-supplied one against the stated
-properties.  Two further properties matter for the gains (claims ``sec3.2-gains-positive`` and
-``sec3.1-convergence-time-varying``): ``eta(x) > 0`` for ``x > 0`` (else a gain is zero on a whole
-interval of errors) and ``eta(x) < 1`` for finite ``x`` (else a point of the construction can reach
-the boundary, and the next gain can vanish).  :func:`check_eta` reports them as ``strict``.
+used.  omniproof ships three admissible choices (:data:`ETAS`) and checks any user-supplied one
+against the stated properties.
+
+Two further properties matter for the gains (claims ``sec3.2-gains-positive`` and
+``sec3.2-eta-properties``): ``eta(x) > 0`` for ``x > 0`` (else every gain is zero on a whole box of
+errors) and ``eta(x) < 1`` for finite ``x`` (else a point of the construction can reach the
+boundary, and the next gain can vanish).  :func:`check_eta` reports them as ``strict``.
+:data:`NONSTRICT_ETAS` holds two functions that satisfy the paper's properties but not the strict
+ones; they are the counterexamples of those claims.
 """
 
 from __future__ import annotations
@@ -16,31 +20,59 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["ETAS", "EtaCheck", "check_eta", "get_eta", "eta_tanh", "eta_rational", "eta_exp"]
+__all__ = [
+    "ETAS",
+    "NONSTRICT_ETAS",
+    "EtaCheck",
+    "EtaFunction",
+    "check_eta",
+    "get_eta",
+    "eta_tanh",
+    "eta_rational",
+    "eta_exp",
+    "eta_clip",
+    "eta_step",
+]
 
 EtaFunction = Callable[[np.ndarray], np.ndarray]
 
 
 def eta_tanh(x: np.ndarray) -> np.ndarray:
-    """``eta(x) = tanh(x)``."""
+    """``eta(x) = tanh(x)`` (strict: ``0 < eta(x) < 1`` for ``0 < x < inf``)."""
     return np.tanh(x)
 
 
 def eta_rational(x: np.ndarray) -> np.ndarray:
-    """``eta(x) = x / (1 + x)``."""
+    """``eta(x) = x / (1 + x)`` (strict)."""
     return x / (1.0 + x)
 
 
 def eta_exp(x: np.ndarray) -> np.ndarray:
-    """``eta(x) = 1 - exp(-x)``."""
+    """``eta(x) = 1 - exp(-x)`` (strict)."""
     return -np.expm1(-x)
+
+
+def eta_clip(x: np.ndarray) -> np.ndarray:
+    """``eta(x) = min(x, 1)``: satisfies the paper's three properties but reaches 1 at ``x = 1``."""
+    return np.minimum(x, 1.0)
+
+
+def eta_step(x: np.ndarray) -> np.ndarray:
+    """``eta(x) = max(0, tanh(x - 1))``: satisfies the paper's three properties but is 0 on [0, 1]."""
+    return np.maximum(0.0, np.tanh(np.asarray(x, dtype=float) - 1.0))
 
 
 #: Admissible eta functions by name (all satisfy the paper's properties, and the strict ones).
 ETAS: dict[str, EtaFunction] = {"tanh": eta_tanh, "rational": eta_rational, "exp": eta_exp}
 
+#: Functions with the paper's three properties that break the strict ones (counterexamples).
+NONSTRICT_ETAS: dict[str, EtaFunction] = {"clip": eta_clip, "step": eta_step}
+
 # Sample grid for checking a user-supplied eta: dense near 0, out to 1e8 for eta(inf) = 1.
 _GRID = np.concatenate([[0.0], np.logspace(-9, 8, 4000)])
+# eta(x) < 1 is sampled only where float64 can resolve it for the shipped functions
+# (tanh(x) rounds to exactly 1.0 for x > 19.06, 1 - exp(-x) for x > 36.7).
+_STRICT_BELOW_ONE_UP_TO = 10.0
 
 
 @dataclass(frozen=True)
@@ -48,8 +80,9 @@ class EtaCheck:
     """Sampled check of an eta function against the properties of Sec. 3.2.
 
     ``paper`` is True when the paper's three stated properties hold on the grid; ``strict`` when,
-    in addition, ``0 < eta(x) < 1`` for every sampled ``x > 0``.  This is sampling evidence on a
-    fixed grid of 4001 points in [0, 1e8], not a proof.
+    in addition, ``eta(x) > 0`` for every sampled ``x > 0`` and ``eta(x) < 1`` for every sampled
+    ``0 < x <= 10`` (beyond that float64 rounds tanh to 1).  This is sampling evidence on a fixed
+    grid of 4001 points in [0, 1e8], not a proof.
     """
 
     name: str
@@ -59,7 +92,15 @@ class EtaCheck:
 
 
 def check_eta(eta: EtaFunction, name: str = "eta") -> EtaCheck:
-    """Check ``eta`` on a grid against the paper's properties (and the strict ones)."""
+    """Check ``eta`` on a grid against the paper's properties (and the strict ones).
+
+    Parameters
+    ----------
+    eta : callable
+        Elementwise function of a float array.
+    name : str
+        Name used in the problem messages (``"eta1"``, ...).
+    """
     with np.errstate(all="ignore"):
         try:
             y = np.asarray(eta(_GRID.copy()), dtype=float)
@@ -73,7 +114,10 @@ def check_eta(eta: EtaFunction, name: str = "eta") -> EtaCheck:
     else:
         if np.any((y < 0) | (y > 1)):
             j = int(np.argmax((y < 0) | (y > 1)))
-            problems.append(f"{name}(x) must lie in [0, 1]; {name}({_GRID[j]:.3g}) = {y[j]:.6g}")
+            problems.append(
+                f"{name}(x) must lie in [0, 1] (allowed range: 0 <= {name}(x) <= 1); "
+                f"{name}({_GRID[j]:.3g}) = {y[j]:.6g}"
+            )
         if np.any(np.diff(y) < -1e-12):
             j = int(np.argmax(np.diff(y) < -1e-12))
             problems.append(f"{name} must be non-decreasing; it falls after x = {_GRID[j]:.3g}")
@@ -82,24 +126,28 @@ def check_eta(eta: EtaFunction, name: str = "eta") -> EtaCheck:
         if abs(y[-1] - 1.0) > 1e-6:
             problems.append(f"{name}(inf) must be 1; {name}(1e8) = {y[-1]:.6g}")
     paper = not problems
-    strict = paper and bool(np.all(y[1:] > 0) and np.all(y[1:-1] < 1))
+    resolvable = (_GRID > 0) & (_GRID <= _STRICT_BELOW_ONE_UP_TO)
+    strict = paper and bool(np.all(y[1:] > 0) and np.all(y[resolvable] < 1))
     return EtaCheck(name, paper, strict, tuple(problems))
 
 
 def get_eta(eta: str | EtaFunction, name: str = "eta") -> EtaFunction:
-    """Resolve ``eta`` (a name in :data:`ETAS` or a callable) and check the paper's properties.
+    """Resolve ``eta`` (a name in :data:`ETAS` or :data:`NONSTRICT_ETAS`, or a callable).
+
+    A callable is checked against the paper's three properties (:func:`check_eta`).
 
     Raises
     ------
     ValueError
         When the name is unknown or the function breaks a property the paper states.
     """
+    names = {**ETAS, **NONSTRICT_ETAS}
     if isinstance(eta, str):
-        if eta not in ETAS:
-            raise ValueError(f"{name} must be one of {', '.join(map(repr, ETAS))} or a callable; got {eta!r}")
-        return ETAS[eta]
+        if eta not in names:
+            raise ValueError(f"{name} must be one of {', '.join(map(repr, names))} or a callable; got {eta!r}")
+        return names[eta]
     if not callable(eta):
-        raise ValueError(f"{name} must be a name ({', '.join(ETAS)}) or a callable; got {eta!r}")
+        raise ValueError(f"{name} must be a name ({', '.join(names)}) or a callable; got {eta!r}")
     res = check_eta(eta, name)
     if not res.paper:
         raise ValueError(f"{name} breaks the properties of Sec. 3.2: " + "; ".join(res.problems))
