@@ -75,7 +75,7 @@ class ControlResult:
     omega_B : numpy.ndarray
         Third coordinate of the point B = OA + AB of eq. (11).
     load_B : numpy.ndarray
-        Octahedron load of B; the construction needs ``load_B < 1`` (claim ``eq13-chain``).
+        Octahedron load of B; the construction needs ``load_B < 1`` (claim ``eq13-B-inside``).
     """
 
     vx: np.ndarray

@@ -19,6 +19,7 @@ assumptions guarantee, for constant gains and for "positive time-varying" gains.
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -41,6 +42,7 @@ __all__ = [
     "derive_vdot",
     "derive_vdot_time_varying_kt",
     "decay_bound",
+    "decaying_gain",
     "derive_vddot",
     "sinc_bound_certificate",
     "check_conditions",
@@ -525,6 +527,16 @@ def vdot_numeric(
 
 
 Signal = float | Callable[[float], float]
+
+
+def decaying_gain(t: float) -> float:
+    """``k(t) = exp(-t)``: positive for every t, with infimum 0.
+
+    The counterexample gain of claim ``sec3.1-convergence-time-varying``: with ``k_x = decaying_gain``,
+    a stationary reference and ``y_e = theta_e = 0``, eq. (7) under (9) gives
+    ``x_e(t) = x_e(0) exp(-(1 - e^{-t})) -> x_e(0)/e``, not 0.
+    """
+    return math.exp(-t)
 
 
 def _at(sig: Signal, t: float) -> float:

@@ -20,6 +20,7 @@ from ..lyapunov import (
     CONDITIONS,
     check_conditions,
     decay_bound,
+    decaying_gain,
     derive_vdot,
     derive_vdot_time_varying_kt,
     simulate_eq9,
@@ -385,9 +386,7 @@ def check_convergence_time_varying():
     T = float(pick(30.0, 15.0))
     dt = 0.01
 
-    traj = simulate_eq9(
-        np.array([xe0]), 0.0, 0.0, kx=lambda tt: math.exp(-tt), ky=1.0, k_theta=1.0, kt=1.0, t_end=T, dt=dt
-    )
+    traj = simulate_eq9(np.array([xe0]), 0.0, 0.0, kx=decaying_gain, ky=1.0, k_theta=1.0, kt=1.0, t_end=T, dt=dt)
     xT = float(traj.xe[-1, 0])
     exact_T = xe0 * math.exp(-(1 - math.exp(-T)))
     limit_val = xe0 / math.e
