@@ -39,6 +39,7 @@ __all__ = [
     "printed_error_dynamics",
     "derive_error_dynamics",
     "tracking_errors",
+    "tracking_errors_core",
     "error_dynamics",
     "integrate_errors",
 ]
@@ -180,8 +181,8 @@ def _arrays(**named: object) -> list[np.ndarray]:
 class TrackingErrors:
     """Tracking errors of eq. (6): robot-frame position error and heading error (numpy arrays)."""
 
-    xe: np.ndarray
-    ye: np.ndarray
+    x_e: np.ndarray
+    y_e: np.ndarray
     theta_e: np.ndarray
 
 
@@ -213,9 +214,14 @@ def tracking_errors(
         Arrays of the broadcast shape.
     """
     x, y, th, xr, yr, thr = _arrays(x=x, y=y, theta=theta, x_r=x_r, y_r=y_r, theta_r=theta_r)
-    c, s = np.cos(th), np.sin(th)
-    dx, dy = xr - x, yr - y
-    return TrackingErrors(c * dx + s * dy, -s * dx + c * dy, thr - th)
+    return tracking_errors_core(x, y, th, xr, yr, thr)
+
+
+def tracking_errors_core(x, y, theta, x_r, y_r, theta_r) -> TrackingErrors:
+    """Eq. (6) without validation, for simulators' inner loops (see :func:`tracking_errors`)."""
+    c, s = np.cos(theta), np.sin(theta)
+    dx, dy = x_r - x, y_r - y
+    return TrackingErrors(c * dx + s * dy, -s * dx + c * dy, theta_r - theta)
 
 
 def _rates(xe, ye, te, vxr, vyr, wr, vx, vy, w):
@@ -262,15 +268,15 @@ class ErrorTrajectory:
     ----------
     t : numpy.ndarray
         Times, shape ``(n + 1,)``.
-    xe, ye, theta_e : numpy.ndarray
+    x_e, y_e, theta_e : numpy.ndarray
         Errors at those times, shape ``(n + 1,) + state shape``.
     dt : float
         RK4 step.
     """
 
     t: np.ndarray
-    xe: np.ndarray
-    ye: np.ndarray
+    x_e: np.ndarray
+    y_e: np.ndarray
     theta_e: np.ndarray
     dt: float
 

@@ -31,6 +31,8 @@ import numpy as np
 from ._validate import check_choice, check_finite_array, check_open_interval, check_positive
 from .constraints import require_reference
 from .controller import VARIANTS, _control_core
+from .error_model import TrackingErrors
+from .error_model import tracking_errors_core as tracking_errors
 from .eta import EtaFunction, get_eta
 from .gains import kt_closed_form
 from .progress import progress
@@ -47,20 +49,8 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
-class ErrorState:
-    """Tracking errors of eq. (6), each of shape ``(N,)`` (or the broadcast shape of the inputs)."""
-
-    x_e: np.ndarray
-    y_e: np.ndarray
-    theta_e: np.ndarray
-
-
-def tracking_errors(x, y, theta, x_r, y_r, theta_r) -> ErrorState:
-    """Eq. (6): ``(x_e, y_e, theta_e) = R(theta)^T (x_r - x, y_r - y, theta_r - theta)`` (no validation)."""
-    c, s = np.cos(theta), np.sin(theta)
-    dx, dy = x_r - x, y_r - y
-    return ErrorState(c * dx + s * dy, -s * dx + c * dy, theta_r - theta)
+#: Tracking errors of eq. (6) (``x_e``, ``y_e``, ``theta_e``): the error model's own result type.
+ErrorState = TrackingErrors
 
 
 def _check_reference(reference) -> SinusoidReference:

@@ -120,8 +120,8 @@ def test_sec31_time_varying_replay_through_numpy():
         return z, z, z, u.vx, u.vy, u.omega
 
     traj = integrate_errors(law, np.array([1.0, -2.0]), 0.0, 0.0, t_end=12.0, dt=0.02)
-    assert np.allclose(traj.xe[-1], np.array([1.0, -2.0]) / math.e, rtol=1e-4)
-    assert np.all(traj.ye == 0) and np.all(traj.theta_e == 0)
+    assert np.allclose(traj.x_e[-1], np.array([1.0, -2.0]) / math.e, rtol=1e-4)
+    assert np.all(traj.y_e == 0) and np.all(traj.theta_e == 0)
 
 
 def test_cli_verify_json_for_these_ids(capsys):

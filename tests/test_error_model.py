@@ -34,7 +34,7 @@ def test_eq6_tracking_errors_sec4_initial_values():
     # Sec. 4: reference (0, 0, pi/4) at t = 0, robot (-0.5, 0.2, 0)
     e = tracking_errors(-0.5, 0.2, 0.0, 0.0, 0.0, math.pi / 4)
     assert isinstance(e, TrackingErrors)
-    assert (float(e.xe), float(e.ye), float(e.theta_e)) == pytest.approx((0.5, -0.2, math.pi / 4))
+    assert (float(e.x_e), float(e.y_e), float(e.theta_e)) == pytest.approx((0.5, -0.2, math.pi / 4))
 
 
 def test_eq6_tracking_errors_match_formula_at_random_points():
@@ -42,21 +42,21 @@ def test_eq6_tracking_errors_match_formula_at_random_points():
     P = rng.uniform(-3, 3, size=(6, 200))
     e = tracking_errors(*P)
     x, y, th, xr, yr, thr = P
-    assert np.allclose(e.xe, np.cos(th) * (xr - x) + np.sin(th) * (yr - y), atol=1e-14)
-    assert np.allclose(e.ye, -np.sin(th) * (xr - x) + np.cos(th) * (yr - y), atol=1e-14)
+    assert np.allclose(e.x_e, np.cos(th) * (xr - x) + np.sin(th) * (yr - y), atol=1e-14)
+    assert np.allclose(e.y_e, -np.sin(th) * (xr - x) + np.cos(th) * (yr - y), atol=1e-14)
     assert np.allclose(e.theta_e, thr - th, atol=1e-14)
-    assert np.allclose(np.hypot(e.xe, e.ye), np.hypot(xr - x, yr - y), atol=1e-13)
+    assert np.allclose(np.hypot(e.x_e, e.y_e), np.hypot(xr - x, yr - y), atol=1e-13)
 
 
 def test_eq6_tracking_errors_broadcast():
     e = tracking_errors(np.zeros((2, 1)), 0.0, 0.0, np.arange(3.0), 0.0, 0.0)
-    assert e.xe.shape == (2, 3) and np.allclose(e.xe[1], [0.0, 1.0, 2.0])
+    assert e.x_e.shape == (2, 3) and np.allclose(e.x_e[1], [0.0, 1.0, 2.0])
 
 
 def test_eq6_result_is_frozen():
     e = tracking_errors(0, 0, 0, 1, 0, 0)
     with pytest.raises(dataclasses.FrozenInstanceError):
-        e.xe = 0.0  # type: ignore[misc]
+        e.x_e = 0.0  # type: ignore[misc]
 
 
 @pytest.mark.parametrize(
@@ -99,7 +99,7 @@ def test_eq7_derived_pose_form_numeric_at_random_points():
     rng = np.random.default_rng(RNG_SEED)
     P = rng.uniform(-2, 2, size=(12, 100))
     e = tracking_errors(*P[:6])
-    r = error_dynamics(e.xe, e.ye, e.theta_e, P[9], P[10], P[11], P[6], P[7], P[8])
+    r = error_dynamics(e.x_e, e.y_e, e.theta_e, P[9], P[10], P[11], P[6], P[7], P[8])
     assert (
         np.max(np.abs(np.asarray(f(*P), dtype=float).reshape(3, -1) - np.stack([r.xe_dot, r.ye_dot, r.theta_e_dot])))
         < 1e-12
@@ -115,10 +115,10 @@ def test_eq7_error_dynamics_matches_finite_difference():
     ep = tracking_errors(*(P[:3] + h * rob), *(P[3:6] + h * ref))
     em = tracking_errors(*(P[:3] - h * rob), *(P[3:6] - h * ref))
     e = tracking_errors(*P[:6])
-    r = error_dynamics(e.xe, e.ye, e.theta_e, P[9], P[10], P[11], P[6], P[7], P[8])
+    r = error_dynamics(e.x_e, e.y_e, e.theta_e, P[9], P[10], P[11], P[6], P[7], P[8])
     assert isinstance(r, ErrorRates)
-    assert np.allclose((ep.xe - em.xe) / (2 * h), r.xe_dot, atol=1e-7)
-    assert np.allclose((ep.ye - em.ye) / (2 * h), r.ye_dot, atol=1e-7)
+    assert np.allclose((ep.x_e - em.x_e) / (2 * h), r.xe_dot, atol=1e-7)
+    assert np.allclose((ep.y_e - em.y_e) / (2 * h), r.ye_dot, atol=1e-7)
     assert np.allclose((ep.theta_e - em.theta_e) / (2 * h), r.theta_e_dot, atol=1e-7)
 
 
@@ -141,9 +141,9 @@ def test_eq7_integrate_errors_rk4_exact_decay():
 
     traj = integrate_errors(law, np.array([0.5, -1.0]), 0.0, 0.0, t_end=2.0, dt=0.01)
     assert traj.t[0] == 0.0 and traj.t[-1] == pytest.approx(2.0)
-    assert traj.xe.shape == (201, 2)
-    assert np.allclose(traj.xe[-1], np.array([0.5, -1.0]) * math.exp(-k * 2.0), rtol=1e-9)
-    assert np.all(traj.ye == 0.0) and np.all(traj.theta_e == 0.0)
+    assert traj.x_e.shape == (201, 2)
+    assert np.allclose(traj.x_e[-1], np.array([0.5, -1.0]) * math.exp(-k * 2.0), rtol=1e-9)
+    assert np.all(traj.y_e == 0.0) and np.all(traj.theta_e == 0.0)
 
 
 def test_eq7_integrate_errors_hits_t_end_exactly():

@@ -46,7 +46,7 @@ def test_sec4_initial_errors_by_eq6():
         math.pi * math.cos(math.pi * t / 16) / 4,
     )
     e = error_model.tracking_errors(-0.5, 0.2, 0.0, *ref)
-    assert (float(e.xe), float(e.ye), float(e.theta_e)) == pytest.approx((float(xe), float(ye), float(te)), abs=1e-15)
+    assert (float(e.x_e), float(e.y_e), float(e.theta_e)) == pytest.approx((float(xe), float(ye), float(te)), abs=1e-15)
 
 
 def test_eq13_kt_from_bound_solves_eq13():

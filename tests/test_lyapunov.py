@@ -176,7 +176,7 @@ def test_simulate_eq9_constant_gains_obey_the_decay_bound():
         t_end=5.0,
         dt=0.01,
     )
-    V = lyapunov(traj.xe[:, 0], traj.ye[:, 0], traj.theta_e[:, 0], kt=kt)
+    V = lyapunov(traj.x_e[:, 0], traj.y_e[:, 0], traj.theta_e[:, 0], kt=kt)
     m = min(kx, ky, kth)
     assert np.all(V <= V[0] * np.exp(-2 * m * traj.t) * (1 + 1e-8))
     assert V[-1] < 1e-2 * V[0]
@@ -187,7 +187,7 @@ def test_simulate_eq9_time_varying_gain_counterexample():
         np.array([0.5, -1.0]), 0.0, 0.0, kx=lambda t: math.exp(-t), ky=1.0, k_theta=1.0, kt=1.0, t_end=10.0, dt=0.01
     )
     exact = np.array([0.5, -1.0]) * math.exp(-(1 - math.exp(-10.0)))
-    assert np.allclose(traj.xe[-1], exact, rtol=1e-9)
+    assert np.allclose(traj.x_e[-1], exact, rtol=1e-9)
 
 
 def test_simulate_eq9_rejects_bad_kt():

@@ -517,8 +517,8 @@ def check_eq6():
     te = tracking_errors(*P)
     f = sp.lambdify((s.x, s.y, s.theta, s.x_r, s.y_r, s.theta_r), e, "numpy")
     sym = np.asarray(f(*P), dtype=float).reshape(3, n)
-    dev = float(np.max(np.abs(np.stack([te.xe, te.ye, te.theta_e]) - sym)))
-    dev_norm = float(np.max(np.abs(np.hypot(te.xe, te.ye) - np.hypot(P[3] - P[0], P[4] - P[1]))))
+    dev = float(np.max(np.abs(np.stack([te.x_e, te.y_e, te.theta_e]) - sym)))
+    dev_norm = float(np.max(np.abs(np.hypot(te.x_e, te.y_e) - np.hypot(P[3] - P[0], P[4] - P[1]))))
     holds = bool(is_rt and norm_ok and dev < 1e-12 and dev_norm < 1e-12)
     details = (
         "The matrix of (6) is $R(\\theta)^T$ " + f"({is_rt}), so $e = R(\\theta)^T (p_r - p)$ is the reference pose "

@@ -71,7 +71,7 @@ def check_eq7():
     f = sp.lambdify(args, der.derived_pose, "numpy")
     dpose = np.asarray(f(*P), dtype=float).reshape(3, n)
     te = tracking_errors(*P[:6])
-    r = error_dynamics(te.xe, te.ye, te.theta_e, P[9], P[10], P[11], P[6], P[7], P[8])
+    r = error_dynamics(te.x_e, te.y_e, te.theta_e, P[9], P[10], P[11], P[6], P[7], P[8])
     dev_sym = float(np.max(np.abs(dpose - np.stack([r.xe_dot, r.ye_dot, r.theta_e_dot]))))
     # numeric 2 (independent of sympy): central difference of (6) along (1) and (4)
     h = 1e-5
@@ -79,7 +79,7 @@ def check_eq7():
     ref = body_to_world(P[5], P[9], P[10], P[11])
     ep = tracking_errors(*(P[:3] + h * rob), *(P[3:6] + h * ref))
     em = tracking_errors(*(P[:3] - h * rob), *(P[3:6] - h * ref))
-    fd = np.stack([ep.xe - em.xe, ep.ye - em.ye, ep.theta_e - em.theta_e]) / (2 * h)
+    fd = np.stack([ep.x_e - em.x_e, ep.y_e - em.y_e, ep.theta_e - em.theta_e]) / (2 * h)
     dev_fd = float(np.max(np.abs(fd - np.stack([r.xe_dot, r.ye_dot, r.theta_e_dot]))))
     num_ok = dev_sym < 1e-12 and dev_fd < 1e-6
     holds = bool(sym_ok and num_ok)
@@ -121,7 +121,7 @@ def check_eq7():
 )
 def check_eq8():
     e0 = sec4_initial_errors()
-    e0v = (float(e0.xe), float(e0.ye), float(e0.theta_e))
+    e0v = (float(e0.x_e), float(e0.y_e), float(e0.theta_e))
     # by continuity lim_{t->0} e(t) = e(0); the printed goal needs e(0) = 0, false in Sec. 4
     printed_holds = all(abs(v) < 1e-12 for v in e0v)
     # the corrected goal t -> inf is what Sec. 3.1 proves: with constant gains |e|^2 <= 2 V(0) exp(-2 m t)
@@ -387,11 +387,11 @@ def check_convergence_time_varying():
     dt = 0.01
 
     traj = simulate_eq9(np.array([xe0]), 0.0, 0.0, kx=decaying_gain, ky=1.0, k_theta=1.0, kt=1.0, t_end=T, dt=dt)
-    xT = float(traj.xe[-1, 0])
+    xT = float(traj.x_e[-1, 0])
     exact_T = xe0 * math.exp(-(1 - math.exp(-T)))
     limit_val = xe0 / math.e
     rel = abs(xT - exact_T) / exact_T
-    Vs = 0.5 * traj.xe[:, 0] ** 2
+    Vs = 0.5 * traj.x_e[:, 0] ** 2
     v_decreasing = bool(np.all(np.diff(Vs) < 0))
     replay_ok = rel < 1e-8 and abs(xT - limit_val) < 1e-3 * xe0 + 2 * xe0 * math.exp(-T) and v_decreasing
     printed_holds = False if (sym_cex and replay_ok) else None
