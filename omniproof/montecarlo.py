@@ -1,0 +1,1070 @@
+"""Monte Carlo campaigns of the closed loop: eq. (1) robot, eq. (4)/(5) reference, eq. (6) errors, eq. (15) law.
+
+Each trajectory draws (from its own ``numpy.random.SeedSequence(seed, spawn_key=(index,))``, i.e. child
+``index`` of ``SeedSequence(seed).spawn(...)``) a random admissible parameter set, a random
+sum-of-sinusoids reference satisfying eq. (5) at all times (:func:`omniproof.references.random_reference`),
+and a random initial pose, and is simulated with fixed-step RK4 by :func:`omniproof.simulation.simulate`.
+The gain k_t is the closed form printed after eq. (13) (eq. 14, :func:`omniproof.kt_closed_form`) or
+eq. (13) itself (:func:`omniproof.kt_from_bound`), times ``kt_factor`` (1 = the paper's rule).
+
+Sampled ranges (:data:`RANGES`)::
+
+    V      ~ U[0.5, 3] m/s           d     ~ U[0.2, 1] m
+    eps    ~ logU[0.01, 0.5]          alpha ~ logU[0.1, 10]        mu ~ U[0.5, 0.99]
+    reference: 3 sinusoids per coordinate, 0.05..1 rad/s, eq. (5) load bound = fill (1 - eps), fill ~ U[0.1, 0.99]
+    |(x_e(0), y_e(0))| ~ logU[1e-3, 5] m, uniform direction
+    theta_e(0) ~ U(-pi, pi), or with probability 0.3 within 0.1 rad of +-pi
+    (eta_1, eta_2, eta_3): trajectory ``index`` uses ETA_COMBOS[index % 6] (tanh, rational, exp; equal and cyclic)
+
+Checks per trajectory, at every RK4 step ``t_k = k dt`` (not only at records):
+
+(a) eq. (2)/(3): ``max_i |v_iw| / V = (|v_x| + |v_y| + d|omega|)/V <= 1 + LOAD_TOL``
+    (``LOAD_TOL = 1e-12``: the derived law lands on the boundary up to rounding of a few ulp of O(1) sums);
+(b) eq. (10): ``V(t_{k+1}) - V(t_k) <= LYAP_TOL V(0)`` (``LYAP_TOL = 1e-8``; V is the Lyapunov function).
+    Along exact solutions of the derived law ``Vdot = -k_x x_e^2 - k_y y_e^2 - k_theta theta_e^2/k_t <= 0``;
+    the discrete values carry the RK4 local error.  Measured at dt = 1e-2 (seed 2026): the largest step
+    increase over 10,000 derived trajectories is 2.5e-10 V(0), and halving dt shrinks such increases by
+    about 32 (local error ~ dt^5), while the real increases of the printed law, seen from 1.7e-5 V(0) up
+    (2,000 trajectories), only halve (one step of ``Vdot > 0``); 1e-8 lies in the empty gap between.  :func:`witness`
+    confirms a real increase by ``Vdot > 0`` at a replayed state;
+(c) ``k_x, k_y, k_theta >= 0`` exactly (no tolerance: ``fl(fl(a + b) - a)`` keeps the sign of ``b``);
+(d) convergence: ``max(|x_e|, |y_e|, |theta_e|) <= CONV_TOL = 1e-3`` from some time on up to the horizon.
+
+Same seed, same output byte for byte; a campaign split into chunks (:func:`run_chunk`) merges
+(:func:`merge`, :func:`merge_summaries`) to the unchunked totals, because every trajectory depends only
+on ``(seed, index)`` and numpy evaluates it elementwise.  :func:`replay` re-simulates one trajectory from
+its JSON case alone and reproduces its numbers.  :func:`kt_probe` multiplies k_t by factors above the
+bound (13) to measure how conservative it is.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import config
+from ._validate import check_choice, check_positive
+from .controller import VARIANTS, control
+from .gains import kt_closed_form, kt_from_bound
+from .progress import progress
+from .references import SinusoidReference, random_reference
+from .simulation import SimResult, initial_errors, simulate
+
+__all__ = [
+    "RANGES",
+    "ETA_COMBOS",
+    "KT_RULES",
+    "LOAD_TOL",
+    "LYAP_TOL",
+    "GAIN_TOL",
+    "CONV_TOL",
+    "DT",
+    "PROBE_FACTORS",
+    "Case",
+    "TrajectoryResult",
+    "Campaign",
+    "Witness",
+    "KtProbe",
+    "default_samples",
+    "default_horizon",
+    "draw_case",
+    "run_chunk",
+    "run_campaign",
+    "merge",
+    "merge_summaries",
+    "replay",
+    "load_case",
+    "witness",
+    "kt_probe",
+    "add_cli",
+]
+
+#: Sampled parameter ranges (lo, hi, distribution); see the module docstring.
+RANGES: dict[str, tuple[float, float, str]] = {
+    "V": (0.5, 3.0, "uniform, m/s"),
+    "d": (0.2, 1.0, "uniform, m"),
+    "eps": (0.01, 0.5, "log-uniform"),
+    "alpha": (0.1, 10.0, "log-uniform"),
+    "mu": (0.5, 0.99, "uniform"),
+    "fill": (0.1, 0.99, "uniform: eq. (5) load bound of the reference = fill (1 - eps)"),
+    "position_error": (1e-3, 5.0, "log-uniform |(x_e(0), y_e(0))| in m, uniform direction"),
+    "theta_e": (-math.pi, math.pi, "uniform; with probability 0.3 within 0.1 rad of +-pi"),
+    "frequency": (0.05, 1.0, "uniform, rad/s, 3 terms per coordinate"),
+}
+_THETA_NEAR_PI_P = 0.3
+_THETA_NEAR_PI_W = 0.1
+
+#: (eta_1, eta_2, eta_3) combinations; trajectory ``index`` uses ``ETA_COMBOS[index % len(ETA_COMBOS)]``.
+ETA_COMBOS: tuple[tuple[str, str, str], ...] = (
+    ("tanh", "tanh", "tanh"),
+    ("rational", "rational", "rational"),
+    ("exp", "exp", "exp"),
+    ("tanh", "rational", "exp"),
+    ("rational", "exp", "tanh"),
+    ("exp", "tanh", "rational"),
+)
+
+#: k_t rules: the closed form after eq. (13) (eq. 14) and eq. (13) as printed, solved for k_t.
+KT_RULES = ("closed-form", "bound")
+
+LOAD_TOL = 1e-12  # (a) rounding of |v_x| + |v_y| + d|omega| on the boundary
+LYAP_TOL = 1e-8  # (b) relative to V(0)
+GAIN_TOL = 0.0  # (c) exact
+CONV_TOL = 1e-3  # (d) m and rad
+DT = 1e-2  # RK4 step (s)
+PROBE_FACTORS = (1.0, 3.0, 10.0, 30.0, 100.0, 1000.0, 10000.0)
+_BATCH = 1024
+
+
+def default_samples() -> int:
+    """Campaign size: 10,000 trajectories (fast mode: 300)."""
+    return config.pick(10_000, 300)
+
+
+def default_horizon() -> float:
+    """Horizon in seconds: 60 (fast mode: 30)."""
+    return config.pick(60.0, 30.0)
+
+
+def _check_int(name: str, value: Any, lo: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo:
+        raise ValueError(f"{name} must be an integer >= {lo}; got {value!r}")
+    return int(value)
+
+
+def _check_dt_horizon(dt: Any, horizon: Any) -> tuple[float, float]:
+    dt = check_positive("dt", dt)
+    horizon = check_positive("horizon", horizon)
+    ratio = horizon / dt
+    if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
+        raise ValueError(f"horizon must be a positive integer multiple of dt; got horizon = {horizon!r}, dt = {dt!r}")
+    return dt, horizon
+
+
+# --------------------------------------------------------------------------------------------- cases
+
+
+@dataclass(frozen=True)
+class TrajectoryResult:
+    """What one trajectory measured (over every RK4 step) and the four checks (a)-(d).
+
+    Attributes
+    ----------
+    max_load, max_load_time : float
+        Largest octahedron load ``(|v_x| + |v_y| + d|omega|)/V`` (eq. 3) and its time.
+    max_load_B : float
+        Largest load of the point B of eq. (11) (bound (13) is meant to keep it below 1).
+    lyapunov0 : float
+        V(0) of eq. (10).
+    max_lyapunov_increase : float
+        Largest ``V(t_{k+1}) - V(t_k)``; ``lyapunov_increase_rel`` is it divided by V(0).
+    min_kx, min_ky, min_k_theta : float
+        Smallest gains over every step.
+    final_error : float
+        ``max(|x_e|, |y_e|, |theta_e|)`` at the horizon.
+    time_to_tol : float or None
+        First time after which the errors stay below CONV_TOL (None: not reached by the horizon).
+    """
+
+    max_load: float
+    max_load_time: float
+    max_load_B: float
+    lyapunov0: float
+    max_lyapunov_increase: float
+    lyapunov_increase_rel: float
+    min_kx: float
+    min_ky: float
+    min_k_theta: float
+    final_error: float
+    time_to_tol: float | None
+
+    @property
+    def min_gain(self) -> float:
+        """``min(k_x, k_y, k_theta)`` over every step."""
+        return min(self.min_kx, self.min_ky, self.min_k_theta)
+
+    @property
+    def load_ok(self) -> bool:
+        """(a) ``max_load <= 1 + LOAD_TOL``."""
+        return self.max_load <= 1.0 + LOAD_TOL
+
+    @property
+    def lyapunov_ok(self) -> bool:
+        """(b) ``max increase <= LYAP_TOL V(0)``."""
+        return self.lyapunov_increase_rel <= LYAP_TOL
+
+    @property
+    def gains_ok(self) -> bool:
+        """(c) every gain ``>= 0``."""
+        return self.min_gain >= -GAIN_TOL
+
+    @property
+    def converged(self) -> bool:
+        """(d) errors below CONV_TOL by the horizon."""
+        return self.time_to_tol is not None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (floats in full precision so a replay can be compared exactly)."""
+        return {
+            "max_load": self.max_load,
+            "max_load_time": self.max_load_time,
+            "max_load_B": self.max_load_B,
+            "lyapunov0": self.lyapunov0,
+            "max_lyapunov_increase": self.max_lyapunov_increase,
+            "lyapunov_increase_rel": self.lyapunov_increase_rel,
+            "min_kx": self.min_kx,
+            "min_ky": self.min_ky,
+            "min_k_theta": self.min_k_theta,
+            "final_error": self.final_error,
+            "time_to_tol": self.time_to_tol,
+            "load_ok": self.load_ok,
+            "lyapunov_ok": self.lyapunov_ok,
+            "gains_ok": self.gains_ok,
+            "converged": self.converged,
+        }
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> TrajectoryResult:
+        """Inverse of :meth:`to_dict` (the check flags are recomputed)."""
+        names = [f for f in cls.__dataclass_fields__]
+        missing = [n for n in names if n not in d]
+        if missing:
+            raise ValueError(f"result must have the keys {', '.join(names)}; missing {', '.join(missing)}")
+        vals = {n: (None if d[n] is None else float(d[n])) for n in names}
+        return cls(**vals)
+
+
+@dataclass(frozen=True)
+class Case:
+    """Everything that defines one trajectory (replayable alone) and, once run, its result.
+
+    ``reference`` is a one-robot :class:`omniproof.references.SinusoidReference`; ``pose0`` the initial
+    pose ``(x, y, theta)``; ``errors0`` the eq. (6) errors at t = 0 it gives; ``kt`` the gain used
+    (``kt_factor`` times the ``kt_rule`` value).
+    """
+
+    index: int
+    seed: int
+    variant: str
+    V: float
+    d: float
+    eps: float
+    alpha: float
+    mu: float
+    eta1: str
+    eta2: str
+    eta3: str
+    kt_rule: str
+    kt_factor: float
+    kt: float
+    pose0: tuple[float, float, float]
+    errors0: tuple[float, float, float]
+    reference: SinusoidReference
+    dt: float
+    horizon: float
+    result: TrajectoryResult | None = None
+
+    @property
+    def etas(self) -> tuple[str, str, str]:
+        """``(eta1, eta2, eta3)``."""
+        return (self.eta1, self.eta2, self.eta3)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict with everything :func:`replay` needs."""
+        ref = self.reference
+        return {
+            "index": self.index,
+            "seed": self.seed,
+            "variant": self.variant,
+            "V": self.V,
+            "d": self.d,
+            "eps": self.eps,
+            "alpha": self.alpha,
+            "mu": self.mu,
+            "eta1": self.eta1,
+            "eta2": self.eta2,
+            "eta3": self.eta3,
+            "kt_rule": self.kt_rule,
+            "kt_factor": self.kt_factor,
+            "kt": self.kt,
+            "pose0": list(self.pose0),
+            "errors0": list(self.errors0),
+            "reference": {
+                "amplitude": ref.amplitude[:, 0, :].tolist(),
+                "frequency": ref.frequency[:, 0, :].tolist(),
+                "phase": ref.phase[:, 0, :].tolist(),
+                "offset": ref.offset[:, 0].tolist(),
+            },
+            "dt": self.dt,
+            "horizon": self.horizon,
+            "result": None if self.result is None else self.result.to_dict(),
+        }
+
+    @classmethod
+    def from_dict(cls, d: Any) -> Case:
+        """Build a case from :meth:`to_dict` output; ValueError naming what is wrong."""
+        if not isinstance(d, dict):
+            raise ValueError(f"replay case must be a JSON object; got {type(d).__name__}")
+        keys = ("variant", "V", "d", "eta1", "eta2", "eta3", "kt", "pose0", "reference", "dt", "horizon")
+        missing = [k for k in keys if k not in d]
+        if missing:
+            raise ValueError(f"replay case is missing the key(s) {', '.join(missing)} (needs {', '.join(keys)})")
+        variant = check_choice("variant", d["variant"], VARIANTS)
+        for k in ("eta1", "eta2", "eta3"):
+            check_choice(k, d[k], ("tanh", "rational", "exp"))
+        try:
+            r = d["reference"]
+            ref = SinusoidReference(
+                np.asarray(r["amplitude"], dtype=float)[:, None, :],
+                np.asarray(r["frequency"], dtype=float)[:, None, :],
+                np.asarray(r["phase"], dtype=float)[:, None, :],
+                np.asarray(r["offset"], dtype=float)[:, None],
+            )
+            pose0 = tuple(float(v) for v in d["pose0"])
+        except (KeyError, TypeError, IndexError) as exc:
+            raise ValueError(f"replay case has a malformed reference or pose0: {exc!r}") from None
+        if len(pose0) != 3:
+            raise ValueError(f"pose0 must have 3 entries (x, y, theta); got {d['pose0']!r}")
+        dt, horizon = _check_dt_horizon(d["dt"], d["horizon"])
+        errors0 = d.get("errors0")
+        if errors0 is None:
+            e = initial_errors(ref, pose0)
+            errors0 = (float(e.x_e[0]), float(e.y_e[0]), float(e.theta_e[0]))
+        res = d.get("result")
+        return cls(
+            index=int(d.get("index", 0)),
+            seed=int(d.get("seed", 0)),
+            variant=variant,
+            V=check_positive("V", d["V"]),
+            d=check_positive("d", d["d"]),
+            eps=float(d.get("eps", float("nan"))),
+            alpha=float(d.get("alpha", float("nan"))),
+            mu=float(d.get("mu", float("nan"))),
+            eta1=d["eta1"],
+            eta2=d["eta2"],
+            eta3=d["eta3"],
+            kt_rule=str(d.get("kt_rule", "closed-form")),
+            kt_factor=float(d.get("kt_factor", 1.0)),
+            kt=check_positive("kt", d["kt"]),
+            pose0=pose0,
+            errors0=tuple(float(v) for v in errors0),
+            reference=ref,
+            dt=dt,
+            horizon=horizon,
+            result=None if res is None else TrajectoryResult.from_dict(res),
+        )
+
+
+def _kt(rule: str, e: tuple[float, float, float], d: float, eps: float, alpha: float, mu: float) -> float:
+    fn = kt_closed_form if rule == "closed-form" else kt_from_bound
+    return fn(e[0], e[1], e[2], d=d, eps=eps, alpha=alpha, mu=mu)
+
+
+def draw_case(
+    seed: int,
+    index: int,
+    *,
+    variant: str = "derived",
+    kt_rule: str = "closed-form",
+    kt_factor: float = 1.0,
+    dt: float = DT,
+    horizon: float = 60.0,
+) -> Case:
+    """Draw trajectory ``index`` of the campaign seeded ``seed`` (ranges: :data:`RANGES`).
+
+    The draws come from ``default_rng(SeedSequence(seed, spawn_key=(index,)))``, the ``index``-th child of
+    ``SeedSequence(seed).spawn``: a trajectory does not depend on the campaign size or on chunking.
+    The initial pose is set from the drawn errors through eq. (6) at t = 0,
+    ``theta(0) = theta_r(0) - theta_e(0)``, ``(x, y)(0) = (x_r, y_r)(0) - R(theta(0)) (x_e(0), y_e(0))``;
+    ``errors0`` are the errors the simulator recomputes from it (equal up to rounding), and k_t is
+    computed from them.
+    """
+    seed = _check_int("seed", seed, 0)
+    index = _check_int("index", index, 0)
+    variant = check_choice("variant", variant, VARIANTS)
+    kt_rule = check_choice("kt_rule", kt_rule, KT_RULES)
+    kt_factor = check_positive("kt_factor", kt_factor)
+    dt, horizon = _check_dt_horizon(dt, horizon)
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
+
+    def logu(lo: float, hi: float) -> float:
+        return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
+
+    V = float(rng.uniform(*RANGES["V"][:2]))
+    d = float(rng.uniform(*RANGES["d"][:2]))
+    eps = logu(*RANGES["eps"][:2])
+    alpha = logu(*RANGES["alpha"][:2])
+    mu = float(rng.uniform(*RANGES["mu"][:2]))
+    lo_f, hi_f = RANGES["fill"][:2]
+    lo_w, hi_w = RANGES["frequency"][:2]
+    ref = random_reference(rng, 1, V=V, d=d, eps=eps, n_terms=3, freq_range=(lo_w, hi_w), fill=(lo_f, hi_f))
+    r = logu(*RANGES["position_error"][:2])
+    phi = float(rng.uniform(0.0, 2.0 * math.pi))
+    xe, ye = r * math.cos(phi), r * math.sin(phi)
+    if rng.uniform() < _THETA_NEAR_PI_P:
+        te = float((1.0 if rng.uniform() < 0.5 else -1.0) * (math.pi - rng.uniform(0.0, _THETA_NEAR_PI_W)))
+    else:
+        te = float(rng.uniform(-math.pi, math.pi))
+    s0 = ref.evaluate(0.0)
+    th = float(s0.theta_r[0]) - te
+    c, s = math.cos(th), math.sin(th)
+    pose0 = (float(s0.x_r[0]) - (c * xe - s * ye), float(s0.y_r[0]) - (s * xe + c * ye), th)
+    e = initial_errors(ref, pose0)
+    errors0 = (float(e.x_e[0]), float(e.y_e[0]), float(e.theta_e[0]))
+    kt = kt_factor * _kt(kt_rule, errors0, d, eps, alpha, mu)
+    e1, e2, e3 = ETA_COMBOS[index % len(ETA_COMBOS)]
+    return Case(
+        index, seed, variant, V, d, eps, alpha, mu, e1, e2, e3, kt_rule, kt_factor, kt, pose0, errors0, ref, dt, horizon
+    )
+
+
+# ---------------------------------------------------------------------------------------- simulation
+
+
+def _simulate_batch(cases: Sequence[Case], record_every: int | None = None) -> tuple[SimResult, list[TrajectoryResult]]:
+    """One :func:`simulate` call for cases sharing (etas, variant, dt, horizon)."""
+    c0 = cases[0]
+    for c in cases:
+        if (c.etas, c.variant, c.dt, c.horizon) != (c0.etas, c0.variant, c0.dt, c0.horizon):
+            raise ValueError("a batch must share eta1, eta2, eta3, variant, dt and horizon")
+    ref = SinusoidReference(
+        np.concatenate([c.reference.amplitude for c in cases], axis=1),
+        np.concatenate([c.reference.frequency for c in cases], axis=1),
+        np.concatenate([c.reference.phase for c in cases], axis=1),
+        np.concatenate([c.reference.offset for c in cases], axis=1),
+    )
+    sim = simulate(
+        ref,
+        np.array([c.pose0 for c in cases], dtype=float),
+        V=np.array([c.V for c in cases]),
+        d=np.array([c.d for c in cases]),
+        kt=np.array([c.kt for c in cases]),
+        eta1=c0.eta1,
+        eta2=c0.eta2,
+        eta3=c0.eta3,
+        variant=c0.variant,
+        dt=c0.dt,
+        T=c0.horizon,
+        record_every=record_every,
+        tol=CONV_TOL,
+    )
+    lyap0 = sim.lyapunov[0]
+    final = np.abs(sim.final_errors).max(axis=0)
+    out = []
+    for j in range(len(cases)):
+        ttol = float(sim.time_to_tol[j])
+        out.append(
+            TrajectoryResult(
+                max_load=float(sim.max_load[j]),
+                max_load_time=float(sim.max_load_time[j]),
+                max_load_B=float(sim.max_load_B[j]),
+                lyapunov0=float(lyap0[j]),
+                max_lyapunov_increase=float(sim.max_lyapunov_increase[j]),
+                lyapunov_increase_rel=float(sim.max_lyapunov_increase[j] / lyap0[j]),
+                min_kx=float(sim.min_kx[j]),
+                min_ky=float(sim.min_ky[j]),
+                min_k_theta=float(sim.min_k_theta[j]),
+                final_error=float(final[j]),
+                time_to_tol=None if math.isnan(ttol) else ttol,
+            )
+        )
+    return sim, out
+
+
+def _run_cases(cases: Sequence[Case], desc: str) -> list[Case]:
+    """Simulate cases grouped by eta combination in batches; return them with results, in input order."""
+    groups: dict[tuple, list[int]] = {}
+    for pos, c in enumerate(cases):
+        groups.setdefault((c.etas, c.variant, c.dt, c.horizon), []).append(pos)
+    batches = [idx[i : i + _BATCH] for idx in groups.values() for i in range(0, len(idx), _BATCH)]
+    done: list[Case | None] = [None] * len(cases)
+    for batch in progress(batches, total=len(batches), desc=desc):
+        _, results = _simulate_batch([cases[p] for p in batch])
+        for p, r in zip(batch, results, strict=True):
+            done[p] = replace(cases[p], result=r)
+    return done  # type: ignore[return-value]
+
+
+# ----------------------------------------------------------------------------------------- campaigns
+
+_WORST_KINDS = ("load", "lyapunov", "gain", "convergence")
+
+
+def _key(kind: str, index: int, r: TrajectoryResult) -> tuple:
+    """Sort key, larger is worse, for each check; ties go to the smaller index."""
+    if kind == "load":
+        return (r.max_load, -index)
+    if kind == "lyapunov":
+        return (r.lyapunov_increase_rel, -index)
+    if kind == "gain":
+        return (-r.min_gain, -index)
+    return (not r.converged, r.final_error, -index)
+
+
+def _dict_key(kind: str, case: dict[str, Any]) -> tuple:
+    return _key(kind, int(case["index"]), TrajectoryResult.from_dict(case["result"]))
+
+
+@dataclass(frozen=True)
+class Campaign:
+    """A Monte Carlo campaign (or one chunk of it): the cases with their results.
+
+    Attributes
+    ----------
+    samples, seed : int
+        Size of the whole campaign and its seed.
+    variant, kt_rule : str
+        Law variant (``"derived"``/``"printed"``) and k_t rule (``"closed-form"`` eq. 14, ``"bound"`` eq. 13).
+    kt_factor, horizon, dt : float
+        Multiplier of k_t, horizon and RK4 step.
+    chunk, chunks : int
+        This is chunk ``chunk`` of ``chunks`` (0 of 1: the whole campaign).
+    cases : tuple of Case
+        The trajectories of this chunk in index order, each with its ``result``.
+    seconds : float
+        Wall time (not part of the JSON, which stays byte-identical for a seed).
+    """
+
+    samples: int
+    seed: int
+    variant: str
+    kt_rule: str
+    kt_factor: float
+    horizon: float
+    dt: float
+    chunk: int
+    chunks: int
+    cases: tuple[Case, ...]
+    seconds: float = field(default=0.0, compare=False)
+
+    def array(self, name: str) -> np.ndarray:
+        """Per-trajectory values of a :class:`TrajectoryResult` field or property (``nan`` for None)."""
+        vals = [getattr(c.result, name) for c in self.cases]
+        return np.array([np.nan if v is None else v for v in vals], dtype=float)
+
+    @property
+    def violations(self) -> int:
+        """(a) trajectories whose load exceeded ``1 + LOAD_TOL`` at some step."""
+        return sum(not c.result.load_ok for c in self.cases)
+
+    @property
+    def lyapunov_increases(self) -> int:
+        """(b) trajectories whose V increased by more than ``LYAP_TOL V(0)`` over a step."""
+        return sum(not c.result.lyapunov_ok for c in self.cases)
+
+    @property
+    def negative_gains(self) -> int:
+        """(c) trajectories with a negative gain at some step."""
+        return sum(not c.result.gains_ok for c in self.cases)
+
+    @property
+    def converged(self) -> int:
+        """(d) trajectories whose errors stayed below CONV_TOL from some time on up to the horizon."""
+        return sum(c.result.converged for c in self.cases)
+
+    def worst(self, kind: str = "load") -> Case:
+        """The worst case for ``kind`` in ``("load", "lyapunov", "gain", "convergence")``."""
+        kind = check_choice("kind", kind, _WORST_KINDS)
+        return max(self.cases, key=lambda c: _key(kind, c.index, c.result))
+
+    def to_dict(self) -> dict[str, Any]:
+        """Summary JSON: counts, extremes, tolerances, ranges and the worst cases (replayable)."""
+        ttol = self.array("time_to_tol")
+        worst = {k: self.worst(k).to_dict() for k in _WORST_KINDS}
+        return {
+            "samples": self.samples,
+            "seed": self.seed,
+            "variant": self.variant,
+            "chunk": self.chunk,
+            "chunks": self.chunks,
+            "trajectories": len(self.cases),
+            "horizon": self.horizon,
+            "dt": self.dt,
+            "kt_rule": self.kt_rule,
+            "kt_factor": self.kt_factor,
+            "tolerance": {"load": LOAD_TOL, "lyapunov_relative": LYAP_TOL, "gain": GAIN_TOL, "convergence": CONV_TOL},
+            "ranges": {k: list(v) for k, v in RANGES.items()},
+            "eta_combos": [list(c) for c in ETA_COMBOS],
+            "violations": self.violations,
+            "max_load": float(np.max(self.array("max_load"))),
+            "max_load_B": float(np.max(self.array("max_load_B"))),
+            "lyapunov_increases": self.lyapunov_increases,
+            "max_lyapunov_increase_relative": float(np.max(self.array("lyapunov_increase_rel"))),
+            "negative_gains": self.negative_gains,
+            "min_gain": float(np.min(self.array("min_gain"))),
+            "converged": self.converged,
+            "max_final_error": float(np.max(self.array("final_error"))),
+            "max_time_to_tol": None if np.all(np.isnan(ttol)) else float(np.nanmax(ttol)),
+            "worst": worst["load"],
+            "worst_cases": worst,
+        }
+
+    def to_json(self) -> str:
+        """:meth:`to_dict` as JSON text (deterministic for a seed)."""
+        return json.dumps(self.to_dict(), indent=2)
+
+    def summary_lines(self) -> list[str]:
+        """Human-readable summary, rounded."""
+        d = self.to_dict()
+        part = f" (chunk {self.chunk} of {self.chunks}: {len(self.cases)} trajectories)" if self.chunks > 1 else ""
+        return [
+            f"Monte Carlo, variant {self.variant}: {self.samples} trajectories{part}, seed {self.seed}, "
+            f"horizon {self.horizon:g} s, dt {self.dt:g} s, k_t = {self.kt_factor:g} x {self.kt_rule}",
+            f"(a) wheel limit |v_iw| <= V (load <= 1 + {LOAD_TOL:g}): {d['violations']} violations; "
+            f"max load {d['max_load']:.6f}",
+            f"(b) V(t) non-increasing (increase <= {LYAP_TOL:g} V(0)): {d['lyapunov_increases']} increases; "
+            f"max relative increase {d['max_lyapunov_increase_relative']:.3g}",
+            f"(c) gains k_x, k_y, k_theta >= 0: {d['negative_gains']} negative; min gain {d['min_gain']:.4g}",
+            f"(d) errors <= {CONV_TOL:g} by the horizon: {d['converged']}/{len(self.cases)} converged; "
+            f"max final error {d['max_final_error']:.3g}",
+        ]
+
+
+def run_chunk(
+    seed: int,
+    chunk: int,
+    n_chunks: int,
+    *,
+    samples: int | None = None,
+    variant: str = "derived",
+    horizon: float | None = None,
+    dt: float = DT,
+    kt_rule: str = "closed-form",
+    kt_factor: float = 1.0,
+) -> Campaign:
+    """Run chunk ``chunk`` (0-based) of ``n_chunks`` of the campaign: trajectories
+    ``chunk * samples // n_chunks`` to ``(chunk + 1) * samples // n_chunks - 1``.
+
+    Defaults: :func:`default_samples`, :func:`default_horizon` (fast mode aware).  Chunks run in any
+    process and :func:`merge` to the unchunked campaign exactly.
+    """
+    samples = default_samples() if samples is None else _check_int("samples", samples, 1)
+    horizon = default_horizon() if horizon is None else horizon
+    n_chunks = _check_int("chunks", n_chunks, 1)
+    chunk = _check_int("chunk", chunk, 0)
+    if chunk >= n_chunks:
+        raise ValueError(f"chunk must satisfy 0 <= chunk < chunks = {n_chunks}; got {chunk!r}")
+    if n_chunks > samples:
+        raise ValueError(f"chunks must be <= samples = {samples}; got {n_chunks!r}")
+    dt, horizon = _check_dt_horizon(dt, horizon)
+    seed = _check_int("seed", seed, 0)
+    variant = check_choice("variant", variant, VARIANTS)
+    kt_rule = check_choice("kt_rule", kt_rule, KT_RULES)
+    kt_factor = check_positive("kt_factor", kt_factor)
+    t0 = time.perf_counter()
+    lo, hi = chunk * samples // n_chunks, (chunk + 1) * samples // n_chunks
+    kw = dict(variant=variant, kt_rule=kt_rule, kt_factor=kt_factor, dt=dt, horizon=horizon)
+    cases = [draw_case(seed, i, **kw) for i in range(lo, hi)]
+    done = _run_cases(cases, desc=f"montecarlo {variant}")
+    return Campaign(
+        samples, seed, variant, kt_rule, kt_factor, horizon, dt, chunk, n_chunks, tuple(done), time.perf_counter() - t0
+    )
+
+
+def run_campaign(
+    samples: int | None = None,
+    seed: int = 0,
+    *,
+    variant: str = "derived",
+    horizon: float | None = None,
+    dt: float = DT,
+    kt_rule: str = "closed-form",
+    kt_factor: float = 1.0,
+) -> Campaign:
+    """The whole campaign (chunk 0 of 1); see :func:`run_chunk`."""
+    return run_chunk(
+        seed, 0, 1, samples=samples, variant=variant, horizon=horizon, dt=dt, kt_rule=kt_rule, kt_factor=kt_factor
+    )
+
+
+def merge(parts: Iterable[Campaign]) -> Campaign:
+    """Merge the chunks of one campaign (all of them, any order) into the unchunked campaign."""
+    parts = sorted(parts, key=lambda p: p.chunk)
+    if not parts:
+        raise ValueError("parts must contain at least one chunk")
+    p0 = parts[0]
+    key = (p0.samples, p0.seed, p0.variant, p0.kt_rule, p0.kt_factor, p0.horizon, p0.dt, p0.chunks)
+    for p in parts:
+        if (p.samples, p.seed, p.variant, p.kt_rule, p.kt_factor, p.horizon, p.dt, p.chunks) != key:
+            raise ValueError(
+                "parts must come from one campaign (same samples, seed, variant, k_t, horizon, dt, chunks)"
+            )
+    if [p.chunk for p in parts] != list(range(p0.chunks)):
+        raise ValueError(f"parts must be chunks 0..{p0.chunks - 1} once each; got {[p.chunk for p in parts]}")
+    cases = tuple(c for p in parts for c in p.cases)
+    return replace(p0, chunk=0, chunks=1, cases=cases, seconds=sum(p.seconds for p in parts))
+
+
+_SUM_KEYS = ("trajectories", "violations", "lyapunov_increases", "negative_gains", "converged")
+_MAX_KEYS = ("max_load", "max_load_B", "max_lyapunov_increase_relative", "max_final_error", "max_time_to_tol")
+
+
+def merge_summaries(parts: Iterable[dict[str, Any]]) -> dict[str, Any]:
+    """Merge the JSON summaries (:meth:`Campaign.to_dict`) of all chunks into the unchunked summary."""
+    parts = sorted(parts, key=lambda p: p["chunk"])
+    if not parts:
+        raise ValueError("parts must contain at least one chunk summary")
+    if [p["chunk"] for p in parts] != list(range(parts[0]["chunks"])):
+        raise ValueError(f"parts must be chunks 0..{parts[0]['chunks'] - 1} once each")
+    out = dict(parts[0])
+    out["chunk"], out["chunks"] = 0, 1
+    for k in _SUM_KEYS:
+        out[k] = sum(p[k] for p in parts)
+    for k in _MAX_KEYS:
+        vals = [p[k] for p in parts if p[k] is not None]
+        out[k] = max(vals) if vals else None
+    out["min_gain"] = min(p["min_gain"] for p in parts)
+    worst = {}
+    for kind in _WORST_KINDS:
+        worst[kind] = max((p["worst_cases"][kind] for p in parts), key=lambda c: _dict_key(kind, c))
+    out["worst"] = worst["load"]
+    out["worst_cases"] = worst
+    return out
+
+
+# ------------------------------------------------------------------------------------ replay, witness
+
+
+def load_case(spec: str | dict[str, Any] | Case) -> Case:
+    """A case from a :class:`Case`, a dict, JSON text or a JSON file path.
+
+    A campaign summary is accepted too (its ``"worst"`` case is taken), and so is a k_t probe
+    summary (its ``"worst"`` case).
+    """
+    if isinstance(spec, Case):
+        return spec
+    if isinstance(spec, str):
+        text = spec.strip()
+        if not text.startswith("{"):
+            path = Path(text)
+            if not path.is_file():
+                raise ValueError(f"replay must be a JSON object or the path of a JSON file; no file {text!r}")
+            text = path.read_text()
+        try:
+            spec = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise ValueError(f"replay is not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}") from None
+    if isinstance(spec, dict) and "reference" not in spec and isinstance(spec.get("worst"), dict):
+        spec = spec["worst"]
+    return Case.from_dict(spec)
+
+
+def replay(case: str | dict[str, Any] | Case) -> TrajectoryResult:
+    """Re-simulate one trajectory alone from its case and return what it measured.
+
+    The numbers equal those of the campaign (the simulator works elementwise over robots).
+    """
+    c = load_case(case)
+    _, (res,) = _simulate_batch([replace(c, result=None)])
+    return res
+
+
+@dataclass(frozen=True)
+class Witness:
+    """A state on a replayed trajectory where a check is worst, re-evaluated through :func:`omniproof.control`.
+
+    Attributes
+    ----------
+    kind : str
+        ``"load"`` (largest input load), ``"lyapunov"`` (largest Vdot) or ``"gain"`` (smallest gain).
+    t : float
+        Step time of the state.
+    x_e, y_e, theta_e, v_xr, v_yr, omega_r : float
+        Errors (eq. 6) and reference inputs (eq. 4) there.
+    vx, vy, omega : float
+        Inputs of the law there, recomputed by :func:`omniproof.control`.
+    load : float
+        ``(|v_x| + |v_y| + d|omega|)/V`` from those inputs (eq. 3).
+    vdot : float
+        ``x_e xdot_e + y_e ydot_e + theta_e thetadot_e / k_t`` with the error dynamics (7): the exact
+        derivative of V (eq. 10) at that state, free of integration error.
+    kx, ky, k_theta : float
+        Gains returned by :func:`omniproof.control` there.
+    value : float
+        The quantity of ``kind``: load, vdot, or ``min(kx, ky, k_theta)``.
+    """
+
+    kind: str
+    t: float
+    x_e: float
+    y_e: float
+    theta_e: float
+    v_xr: float
+    v_yr: float
+    omega_r: float
+    vx: float
+    vy: float
+    omega: float
+    load: float
+    vdot: float
+    kx: float
+    ky: float
+    k_theta: float
+    value: float
+
+    def to_dict(self) -> dict[str, float | str]:
+        """JSON-ready dict."""
+        return dict(self.__dict__)
+
+
+def _vdot(xe, ye, te, vxr, vyr, wr, vx, vy, w, kt):
+    """Exact ``dV/dt`` of eq. (10) along the error dynamics (7)."""
+    xd = vxr * np.cos(te) - vyr * np.sin(te) + w * ye - vx
+    yd = vxr * np.sin(te) + vyr * np.cos(te) - w * xe - vy
+    td = wr - w
+    return xe * xd + ye * yd + te * td / kt
+
+
+def witness(case: str | dict[str, Any] | Case, kind: str = "load") -> Witness:
+    """Replay ``case`` recording every step and return the state where ``kind`` is worst.
+
+    The state's inputs, load, gains and exact Vdot are recomputed by :func:`omniproof.control` (the
+    validated numpy implementation), so a violation shown here is a concrete counterexample.
+    """
+    kind = check_choice("kind", kind, ("load", "lyapunov", "gain"))
+    c = load_case(case)
+    if kind == "load" and c.result is not None and c.result.max_load_time > 0:
+        c = replace(c, horizon=c.result.max_load_time)  # the worst load is at that step: stop there
+    c = replace(c, result=None)
+    sim, _ = _simulate_batch([c], record_every=1)
+    xe, ye, te = sim.x_e[:, 0], sim.y_e[:, 0], sim.theta_e[:, 0]
+    vxr, vyr, wr = sim.v_xr[:, 0], sim.v_yr[:, 0], sim.omega_r[:, 0]
+    if kind == "load":
+        k = int(np.argmax(sim.load[:, 0]))
+    elif kind == "lyapunov":
+        vd = _vdot(xe, ye, te, vxr, vyr, wr, sim.vx[:, 0], sim.vy[:, 0], sim.omega[:, 0], c.kt)
+        k = int(np.argmax(vd))
+    else:
+        k = int(np.argmin(np.minimum(np.minimum(sim.kx[:, 0], sim.ky[:, 0]), sim.k_theta[:, 0])))
+    p = [float(a[k]) for a in (xe, ye, te, vxr, vyr, wr)]
+    u = control(*p, V=c.V, d=c.d, kt=c.kt, eta1=c.eta1, eta2=c.eta2, eta3=c.eta3, variant=c.variant)
+    vx, vy, w = float(u.vx), float(u.vy), float(u.omega)
+    load = (abs(vx) + abs(vy) + c.d * abs(w)) / c.V
+    vdot = float(_vdot(*p, vx, vy, w, c.kt))
+    kx, ky, kth = float(u.kx), float(u.ky), float(u.k_theta)
+    value = {"load": load, "lyapunov": vdot, "gain": min(kx, ky, kth)}[kind]
+    return Witness(kind, float(sim.t[k]), *p, vx, vy, w, load, vdot, kx, ky, kth, value)
+
+
+# ---------------------------------------------------------------------------------------- k_t probe
+
+
+@dataclass(frozen=True)
+class KtProbe:
+    """k_t above the bound (13): the same trajectories with ``k_t = factor * k_t(rule)``.
+
+    Attributes
+    ----------
+    factors : tuple of float
+        The multipliers tried (ascending).
+    violations, b_outside, lyapunov_increases, negative_gains, converged : tuple of int
+        Per factor: (a) wheel-limit violations, trajectories whose point B (eq. 11) left the octahedron
+        (load_B >= 1, what (13) is meant to prevent), (b), (c) and (d) counts.
+    max_load, max_load_B : tuple of float
+        Per factor, largest input load and largest load of B.
+    largest_safe_factor : float or None
+        Largest factor such that it and every smaller factor tried showed no wheel-limit violation.
+    first_violating_factor : float or None
+        Smallest factor with a violation (None: none seen).
+    worst : dict or None
+        The worst-load case at ``first_violating_factor`` (replayable), else at the largest factor.
+    samples, seed, variant, kt_rule, horizon, dt :
+        Campaign settings.
+    """
+
+    factors: tuple[float, ...]
+    violations: tuple[int, ...]
+    b_outside: tuple[int, ...]
+    lyapunov_increases: tuple[int, ...]
+    negative_gains: tuple[int, ...]
+    converged: tuple[int, ...]
+    max_load: tuple[float, ...]
+    max_load_B: tuple[float, ...]
+    largest_safe_factor: float | None
+    first_violating_factor: float | None
+    worst: dict[str, Any] | None
+    samples: int
+    seed: int
+    variant: str
+    kt_rule: str
+    horizon: float
+    dt: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        out = dict(self.__dict__)
+        for k, v in out.items():
+            if isinstance(v, tuple):
+                out[k] = list(v)
+        return out
+
+    def table_lines(self) -> list[str]:
+        """The probe table, rounded."""
+        lines = [
+            f"k_t probe ({self.variant}, {self.samples} trajectories, seed {self.seed}, horizon {self.horizon:g} s, "
+            f"k_t = factor x {self.kt_rule})",
+            f"{'factor':>8}  {'violations':>10}  {'B outside':>9}  {'max load':>9}  {'max load B':>10}  "
+            f"{'V incr.':>7}  {'neg. gains':>10}  {'converged':>9}",
+        ]
+        for i, f in enumerate(self.factors):
+            lines.append(
+                f"{f:>8g}  {self.violations[i]:>10d}  {self.b_outside[i]:>9d}  {self.max_load[i]:>9.4f}  "
+                f"{self.max_load_B[i]:>10.4f}  {self.lyapunov_increases[i]:>7d}  {self.negative_gains[i]:>10d}  "
+                f"{self.converged[i]:>9d}"
+            )
+        safe = "none" if self.largest_safe_factor is None else f"{self.largest_safe_factor:g}"
+        first = "none" if self.first_violating_factor is None else f"{self.first_violating_factor:g}"
+        lines.append(f"largest factor without violation: {safe}; first factor with a violation: {first}")
+        return lines
+
+
+def kt_probe(
+    samples: int | None = None,
+    seed: int = 0,
+    *,
+    factors: Sequence[float] = PROBE_FACTORS,
+    variant: str = "derived",
+    horizon: float | None = None,
+    dt: float = DT,
+    kt_rule: str = "closed-form",
+) -> KtProbe:
+    """Run the same trajectories with ``k_t = factor * k_t(rule)`` for each factor (eq. 13 conservativeness).
+
+    Defaults: ``samples`` 2000 (fast mode 120), ``horizon`` 20 s (fast mode 10 s): the bound (13)
+    protects the initial transient, where the errors, and hence the k_t term of B, are largest
+    (``V(t) <= V(0)``).  All factors of one eta combination run in one simulator call.
+    """
+    samples = config.pick(2000, 120) if samples is None else _check_int("samples", samples, 1)
+    horizon = config.pick(20.0, 10.0) if horizon is None else horizon
+    dt, horizon = _check_dt_horizon(dt, horizon)
+    seed = _check_int("seed", seed, 0)
+    variant = check_choice("variant", variant, VARIANTS)
+    kt_rule = check_choice("kt_rule", kt_rule, KT_RULES)
+    fs = tuple(sorted(check_positive("factors", f) for f in factors))
+    if not fs:
+        raise ValueError("factors must contain at least one factor > 0")
+    base = [draw_case(seed, i, variant=variant, kt_rule=kt_rule, dt=dt, horizon=horizon) for i in range(samples)]
+    cases = [replace(c, kt_factor=f, kt=f * c.kt) for f in fs for c in base]
+    done = _run_cases(cases, desc="k_t probe")
+    per = [done[i * samples : (i + 1) * samples] for i in range(len(fs))]
+    viol = tuple(sum(not c.result.load_ok for c in p) for p in per)
+    safe = None
+    for f, v in zip(fs, viol, strict=True):
+        if v:
+            break
+        safe = f
+    first = next((f for f, v in zip(fs, viol, strict=True) if v), None)
+    j = fs.index(first) if first is not None else len(fs) - 1
+    worst = max(per[j], key=lambda c: _key("load", c.index, c.result))
+    return KtProbe(
+        factors=fs,
+        violations=viol,
+        b_outside=tuple(sum(c.result.max_load_B >= 1.0 for c in p) for p in per),
+        lyapunov_increases=tuple(sum(not c.result.lyapunov_ok for c in p) for p in per),
+        negative_gains=tuple(sum(not c.result.gains_ok for c in p) for p in per),
+        converged=tuple(sum(c.result.converged for c in p) for p in per),
+        max_load=tuple(max(c.result.max_load for c in p) for p in per),
+        max_load_B=tuple(max(c.result.max_load_B for c in p) for p in per),
+        largest_safe_factor=safe,
+        first_violating_factor=first,
+        worst=worst.to_dict(),
+        samples=samples,
+        seed=seed,
+        variant=variant,
+        kt_rule=kt_rule,
+        horizon=horizon,
+        dt=dt,
+    )
+
+
+# ----------------------------------------------------------------------------------------------- CLI
+
+
+def _cmd(args: argparse.Namespace) -> int:
+    if args.fast:
+        config.set_fast_mode(True)
+    if args.replay is not None:
+        case = load_case(args.replay)
+        t0 = time.perf_counter()
+        res = replay(case)
+        out = {"case": replace(case, result=None).to_dict(), "result": res.to_dict()}
+        if case.result is not None:
+            out["reproduces"] = res.to_dict() == case.result.to_dict()
+        if args.json:
+            print(json.dumps(out, indent=2))
+        else:
+            print(
+                f"replay of trajectory {case.index} (seed {case.seed}, {case.variant}): max load {res.max_load:.6f}, "
+                f"max relative V increase {res.lyapunov_increase_rel:.3g}, min gain {res.min_gain:.4g}, "
+                f"final error {res.final_error:.3g}; checks (a) {res.load_ok} (b) {res.lyapunov_ok} "
+                f"(c) {res.gains_ok} (d) {res.converged}"
+            )
+            if "reproduces" in out:
+                print(f"reproduces the stored result exactly: {out['reproduces']}")
+            print(f"{time.perf_counter() - t0:.1f} s (wall)", file=sys.stderr)
+        return 0
+    samples = args.samples
+    if samples is not None:
+        samples = _check_int("samples", samples, 1)
+    if args.kt_probe:
+        probe = kt_probe(
+            samples, args.seed, factors=args.factors, variant=args.variant, horizon=args.horizon, dt=args.dt,
+            kt_rule=args.kt_rule,
+        )  # fmt: skip
+        if args.json:
+            print(json.dumps(probe.to_dict(), indent=2))
+        else:
+            print("\n".join(probe.table_lines()))
+        return 0
+    if args.merge:
+        parts = []
+        for name in args.merge:
+            path = Path(name)
+            if not path.is_file():
+                raise ValueError(f"merge must name JSON files of chunk summaries; no file {name!r}")
+            try:
+                parts.append(json.loads(path.read_text()))
+            except json.JSONDecodeError as exc:
+                raise ValueError(f"merge file {name!r} is not valid JSON: {exc.msg}") from None
+        print(json.dumps(merge_summaries(parts), indent=2))
+        return 0
+    camp = run_chunk(
+        args.seed, args.chunk, args.chunks, samples=samples, variant=args.variant, horizon=args.horizon, dt=args.dt,
+        kt_rule=args.kt_rule, kt_factor=args.kt_factor,
+    )  # fmt: skip
+    if args.json:
+        print(camp.to_json())
+    else:
+        print("\n".join(camp.summary_lines()))
+        print(f"{camp.seconds:.1f} s (wall)", file=sys.stderr)
+    return 0
+
+
+def add_cli(sub: argparse._SubParsersAction) -> None:
+    """Register the ``montecarlo`` subcommand."""
+    p = sub.add_parser("montecarlo", help="Monte Carlo campaign of the constrained law (eq. 15)")
+    p.add_argument("--samples", type=int, default=None, help="number of trajectories (default 10000; --fast 300)")
+    p.add_argument("--seed", type=int, default=0, help="campaign seed (>= 0)")
+    p.add_argument("--variant", choices=VARIANTS, default="derived", help="law as derived or eq. (15) as printed")
+    p.add_argument("--horizon", type=float, default=None, help="horizon in s (default 60; --fast 30)")
+    p.add_argument("--dt", type=float, default=DT, help=f"RK4 step in s (default {DT:g})")
+    p.add_argument("--kt-factor", type=float, default=1.0, help="multiply k_t by this factor (default 1)")
+    p.add_argument("--kt-rule", choices=KT_RULES, default="closed-form", help="k_t by eq. (14) or eq. (13)")
+    p.add_argument("--kt-probe", action="store_true", help="run the k_t conservativeness probe over --factors")
+    p.add_argument("--factors", type=float, nargs="+", default=list(PROBE_FACTORS), help="k_t probe factors")
+    p.add_argument("--chunk", type=int, default=0, help="run only chunk i (0-based) of --chunks")
+    p.add_argument("--chunks", type=int, default=1, help="split the campaign into this many chunks")
+    p.add_argument("--merge", nargs="+", metavar="FILE", help="merge chunk summaries (--json output) into one")
+    p.add_argument("--replay", metavar="JSON|FILE", help="re-simulate one case (a worst case) alone")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--fast", action="store_true", help="fast-mode sizes (same code)")
+    p.set_defaults(func=_cmd)
