@@ -37,7 +37,7 @@ import sympy as sp
 import z3
 
 from . import gains
-from .kinematics import rotation
+from .paper import SEC4, sec4_initial_errors
 from .smt import ProofResult, prove
 
 __all__ = [
@@ -58,9 +58,9 @@ __all__ = [
 ]
 
 #: Parameters of Sec. 4 (V = 2 m/s is the wheel-speed limit; not used by k_t).
-SEC4_PARAMS: dict[str, float] = {"d": 0.7, "eps": 0.01, "alpha": 1.0, "mu": 0.99}
+SEC4_PARAMS: dict[str, float] = SEC4.kt_params
 #: The value printed in Sec. 4, as a string with its printed precision.
-SEC4_PRINTED_KT = "1.6203e-04"
+SEC4_PRINTED_KT = SEC4.kt_printed
 
 
 @dataclass(frozen=True)
@@ -392,23 +392,6 @@ def alpha_inside_guarantee_proof(timeout_ms: int = 20_000) -> ProofResult:
         statement="2 d k_t sqrt(V(0) + alpha) = mu eps, alpha > 0 => 2 d k_t sqrt(V(0)) < mu eps",
         timeout_ms=timeout_ms,
     )
-
-
-def sec4_initial_errors() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-    """Exact (x_e(0), y_e(0), theta_e(0)) of Sec. 4 by eq. (6).
-
-    Reference at t = 0: ``x_r = 0.75 sin(0) = 0``, ``y_r = sin(0) = 0``, ``theta_r = pi cos(0)/4 = pi/4``;
-    pose ``(x, y, theta) = (-1/2, 1/5, 0)``; eq. (6): ``(x_e, y_e, theta_e) = R(theta)^T (x_r - x, y_r - y,
-    theta_r - theta)``.
-    """
-    t = sp.Symbol("t", real=True)
-    xr = sp.Rational(3, 4) * sp.sin(2 * sp.pi * t / 45)
-    yr = sp.sin(4 * sp.pi * t / 45)
-    thr = sp.pi * sp.cos(sp.pi * t / 16) / 4
-    x, y, th = sp.Rational(-1, 2), sp.Rational(1, 5), sp.Integer(0)
-    diff = sp.Matrix([xr - x, yr - y, thr - th]).subs(t, 0)
-    e = rotation(th).T * diff
-    return tuple(sp.nsimplify(sp.simplify(v)) if v.is_rational else sp.simplify(v) for v in e)
 
 
 def round_sig(x: float, sig: int) -> float:

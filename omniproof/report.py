@@ -61,8 +61,10 @@ def write_report(results: list[ClaimResult], outdir: str | Path) -> Path:
         "|---|---|---|---|---|",
     ]
     for r in results:
-        lines.append(f"| [{r.id}](#{r.id.replace('.', '')}) | **{r.verdict}** | {r.method} | "
-                     f"{_md_escape(r.evidence)} | {r.seconds:.2f} |")
+        lines.append(
+            f"| [{r.id}](#{r.id.replace('.', '')}) | **{r.verdict}** | {r.method} | "
+            f"{_md_escape(r.evidence)} | {r.seconds:.2f} |"
+        )
     counts = {v: sum(r.verdict == v for r in results) for v in ("verified", "corrected", "refuted", "inconclusive")}
     lines += ["", ", ".join(f"{n} {v}" for v, n in counts.items()) + f"; {len(results)} claims.", ""]
     for r in results:
@@ -74,8 +76,14 @@ def write_report(results: list[ClaimResult], outdir: str | Path) -> Path:
         if r.corrected:
             lines += ["**Derived form that holds:** " + r.corrected, ""]
         if r.counterexample:
-            lines += ["**Counterexample** (replays through the numeric implementation):", "", "```json",
-                      json.dumps(r.counterexample, indent=2, default=str), "```", ""]
+            lines += [
+                "**Counterexample** (replays through the numeric implementation):",
+                "",
+                "```json",
+                json.dumps(r.counterexample, indent=2, default=str),
+                "```",
+                "",
+            ]
         if r.details:
             lines += [r.details, ""]
         if r.error:

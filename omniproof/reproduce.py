@@ -22,6 +22,7 @@ from . import config
 from ._validate import check_choice, check_positive
 from .controller import VARIANTS
 from .eta import ETAS
+from .paper import SEC4, Sec4Setup
 from .references import sec4_reference
 from .simulation import SimResult, initial_errors, kt_sec4, simulate
 
@@ -42,22 +43,6 @@ __all__ = [
 CONVERGENCE_TOL = 1e-6
 #: V(t) counts as non-increasing when no step increases it by more than this times V(0) (rounding of V).
 LYAPUNOV_RTOL = 1e-12
-
-
-@dataclass(frozen=True)
-class Sec4Setup:
-    """The parameters of Sec. 4 (plus the horizon, which the paper does not state)."""
-
-    V: float = 2.0
-    d: float = 0.7
-    eps: float = 0.01
-    alpha: float = 1.0
-    mu: float = 0.99
-    pose0: tuple[float, float, float] = (-0.5, 0.2, 0.0)
-    T: float = 60.0
-
-
-SEC4 = Sec4Setup()
 
 
 def default_dt() -> float:

@@ -16,27 +16,16 @@ from ..constraints import octahedron_load
 from ..error_model import eq6_matrix, error_symbols, tracking_errors
 from ..kinematics import body_to_world, kinematic_model, octahedron_vertices, rotation, so3_residuals, wheel_matrix
 from ..kinematics import wheel_speeds as np_wheel_speeds
+from ..paper import SEC4, sec4_reference_sympy
 from ..smt import prove, zabs
 from . import claim, decide
 
 __all__ = ["sec4_reference_sympy", "wheel_speed_exprs", "octahedron_facets", "SEC4_V", "SEC4_D", "SEC4_EPS"]
 
 #: Sec. 4 parameters used for replays.
-SEC4_V, SEC4_D, SEC4_EPS = 2.0, 0.7, 0.01
+SEC4_V, SEC4_D, SEC4_EPS = SEC4.V, SEC4.d, SEC4.eps
 
 _SEED = 20240601
-
-
-def sec4_reference_sympy(t: sp.Symbol) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-    """The Sec. 4 reference path (sympy).
-
-    ``x_r = 0.75 sin(2 pi t/45)``, ``y_r = sin(4 pi t/45)``, ``theta_r = pi cos(pi t/16)/4``.
-    """
-    return (
-        sp.Rational(3, 4) * sp.sin(2 * sp.pi * t / 45),
-        sp.sin(4 * sp.pi * t / 45),
-        sp.pi * sp.cos(sp.pi * t / 16) / 4,
-    )
 
 
 def wheel_speed_exprs(vx: sp.Expr, vy: sp.Expr, omega: sp.Expr, d: sp.Expr) -> sp.Matrix:

@@ -27,13 +27,13 @@ from ..lyapunov import (
     sinc_bound_certificate,
     vdot_numeric,
 )
+from ..paper import SEC4, sec4_reference_sympy
 from . import claim, decide
-from .sec2 import sec4_reference_sympy
 
 __all__ = ["SEC4_POSE0", "sec4_initial_errors"]
 
 #: Sec. 4 initial robot pose (x(0), y(0), theta(0)).
-SEC4_POSE0 = (-0.5, 0.2, 0.0)
+SEC4_POSE0 = SEC4.pose0
 
 _SEED = 20240602
 
