@@ -8,7 +8,6 @@ obligations with solver times).  Figures are written as PNG beside ``report.md``
 
 from __future__ import annotations
 
-import importlib
 import json
 from collections.abc import Callable
 from pathlib import Path
@@ -17,9 +16,42 @@ from .claims import ClaimResult
 
 __all__ = ["write_report", "FIGURES"]
 
-#: Report figures: (file name, caption, "module:function"); the function takes no argument and
-#: returns a matplotlib Figure.
-FIGURES: tuple[tuple[str, str, str], ...] = ()
+
+def _fig_octahedron():
+    from .paper import SEC4
+    from .plotting.octahedron import plot_octahedron
+
+    return plot_octahedron(V=SEC4.V, d=SEC4.d).figure
+
+
+def _fig_construction():
+    from .plotting.construction import plot_construction
+
+    return plot_construction()[0].figure
+
+
+def _sec4_run():
+    from .reproduce import run_sec4
+
+    return run_sec4()
+
+
+def _fig_sec4(name: str):
+    from .plotting import simulation as ps
+
+    return getattr(ps, name)(_sec4_run())
+
+
+#: Report figures: (file name, caption, function returning a matplotlib Figure).
+FIGURES: tuple[tuple[str, str, Callable], ...] = (
+    ("fig2_octahedron.png", "Eq. (3): the admissible-input octahedron at V = 2, d = 0.7 (Fig. 2).", _fig_octahedron),
+    ("fig2_construction.png", "Sec. 3.2: the vectors OA, AB, BC, CD, DE and the points M, N, P.", _fig_construction),
+    ("fig3_trajectory_errors.png", "Sec. 4 (derived law, eta = tanh): trajectory and errors (Fig. 3).",
+     lambda: _fig_sec4("plot_trajectory_errors")),
+    ("fig4_inputs.png", "Sec. 4: velocities and control inputs (Fig. 4).", lambda: _fig_sec4("plot_inputs")),
+    ("sec4_load.png", "Sec. 4: octahedron load (|v_x| + |v_y| + d|omega|)/V.", lambda: _fig_sec4("plot_load")),
+    ("sec4_wheels.png", "Sec. 4: the four wheel speeds of eq. (2).", lambda: _fig_sec4("plot_wheel_speeds")),
+)  # fmt: skip
 
 
 def _md_escape(text: str) -> str:
@@ -27,15 +59,10 @@ def _md_escape(text: str) -> str:
 
 
 def _figures(outdir: Path) -> list[tuple[str, str]]:
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
     made = []
-    for fname, caption, target in FIGURES:
-        mod, fn = target.split(":")
-        make: Callable = getattr(importlib.import_module(mod), fn)
+    for fname, caption, make in FIGURES:
         fig = make()
         fig.savefig(outdir / fname, dpi=110)
         plt.close(fig)
