@@ -1,0 +1,60 @@
+"""``omniproof bench`` (Sec. 4 throughput): runs with a tiny N and prints its JSON keys.  No timing assertions."""
+
+from __future__ import annotations
+
+import json
+import math
+
+from omniproof.cli import main
+
+KEYS = {
+    "robots",
+    "dt",
+    "robot_steps_per_second",
+    "robot_seconds_per_second",
+    "max_pose_error",
+    "plain",
+    "plain_bare",
+    "fast_same_dt",
+    "fast",
+    "refine",
+    "accuracy_ok",
+    "speedup",
+    "compile_seconds",
+    "reference_kind",
+}
+
+
+def test_bench_json_has_the_figures(capsys):
+    code = main(["bench", "--robots", "40", "--horizon", "0.2", "--accuracy-horizon", "0.5", "--subset", "4", "--json"])
+    assert code == 0
+    out = json.loads(capsys.readouterr().out)
+    assert KEYS <= set(out)
+    assert out["robots"] == 40 and out["dt"] == 2.5e-3 and out["refine"] == 16
+    for name in ("plain", "plain_bare", "fast_same_dt", "fast"):
+        m = out[name]
+        assert m["robots"] == 40 and m["steps"] == round(0.2 / m["dt"])
+        assert m["robot_steps_per_second"] > 0 and math.isclose(
+            m["robot_seconds_per_second"], m["robot_steps_per_second"] * m["dt"], rel_tol=1e-9
+        )
+        assert 0 < m["max_pose_error"] < 1e-5  # RK4 against cvodes
+    assert out["fast"] == {**out["fast"], "dt": out["dt"], "robot_steps_per_second": out["robot_steps_per_second"]}
+    # same law, same dt: the fast kernel reproduces the numpy simulator, so the errors agree too
+    assert out["same_dt_max_diff"] < 1e-9
+    assert math.isclose(out["fast_same_dt"]["max_pose_error"], out["plain"]["max_pose_error"], rel_tol=1e-3)
+    assert out["fast_same_dt"]["max_pose_error_full"] >= out["fast_same_dt"]["max_pose_error"]
+    assert out["plain"]["max_pose_error_full"] is None  # the numpy ways run the short horizon only
+    assert out["accuracy_ok"] == (out["max_pose_error"] <= out["plain"]["max_pose_error"] + 1e-12)
+    assert out["reference_error"] < 0.1 * out["plain"]["max_pose_error"]  # the tight reference is tighter
+
+
+def test_bench_table_and_bad_input(capsys):
+    assert main(["bench", "--robots", "16", "--horizon", "0.1", "--accuracy-horizon", "0.1", "--no-bare"]) == 0
+    text = capsys.readouterr().out
+    assert "speedup (robot-seconds per wall-second), fast / plain" in text and "plain_bare" not in text
+    assert main(["bench", "--robots", "0"]) == 2
+    assert "robots must be an integer >= 1" in capsys.readouterr().err
+    assert main(["bench", "--robots", "4", "--dt", "0.003"]) == 2
+    assert "10 ms" in capsys.readouterr().err
+    assert main(["bench", "--robots", "4", "--refine", "0"]) == 2
+    assert "refine must be an integer in [1, 1024]" in capsys.readouterr().err
