@@ -39,7 +39,7 @@ def _run(cmd: list[str], env: dict[str, str] | None = None) -> int:
 
 def setup() -> None:
     """Create .venv and install omniproof[dev] with the pinned constraints, if not done already."""
-    if sys.version_info < (3, 11):
+    if sys.version_info < (3, 11):  # noqa: UP036 - tasks.py may be run by an older python3
         sys.exit(f"tasks.py: Python >= 3.11 is required; this is {sys.version.split()[0]}")
     if not PY.exists():
         print("tasks.py: creating .venv", file=sys.stderr)

@@ -34,11 +34,11 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ._validate import check_positive
+from .paper import SEC4
 
 __all__ = ["BenchResult", "MethodFigures", "add_cli", "format_bench", "run_bench"]
 
 #: Sec. 4 parameters.
-V_SEC4, D_SEC4, EPS_SEC4 = 2.0, 0.7, 0.01
 PLAIN_DT = 1e-3
 RECORD_INTERVAL = 1e-2
 #: Worst pose errors closer than this count as equal (rounding; the errors themselves are about 1e-7).
@@ -176,7 +176,7 @@ def _bare_rk4(reference, pose0: np.ndarray, *, kt: np.ndarray, dt: float, T: flo
     from .simulation import closed_loop_rhs
 
     e = get_eta("tanh")
-    kw = dict(V=V_SEC4, d=D_SEC4, kt=kt, eta1=e, eta2=e, eta3=e, variant="derived")
+    kw = dict(V=SEC4.V, d=SEC4.d, kt=kt, eta1=e, eta2=e, eta3=e, variant="derived")
     n_steps = _whole_steps("horizon", T, dt)
     pose = np.array(pose0.T, dtype=float)  # (3, N)
     out = [pose.copy()]
@@ -266,8 +266,8 @@ def run_bench(
     pose0 = np.column_stack(
         [rng.uniform(-1.0, 1.0, robots), rng.uniform(-1.0, 1.0, robots), rng.uniform(-math.pi, math.pi, robots)]
     )
-    kt = kt_sec4(ref, pose0, d=D_SEC4, eps=EPS_SEC4)
-    common = dict(V=V_SEC4, d=D_SEC4)
+    kt = kt_sec4(ref, pose0, d=SEC4.d, eps=SEC4.eps, alpha=SEC4.alpha, mu=SEC4.mu)
+    common = dict(V=SEC4.V, d=SEC4.d)
     sub, kt_sub = pose0[:subset], kt[:subset]
 
     # --- tight reference on the subset -------------------------------------------------------------

@@ -25,3 +25,13 @@ def test_claims_table_lists_every_claim_with_its_computed_verdict(claim_result):
     assert list(rows) == list(reg), "README claims table is stale: run python tools/claims_table.py"
     for cid, verdict in rows.items():
         assert claim_result(cid).verdict == verdict, cid
+
+
+def test_python_example_in_readme_runs():
+    """The 'Using the helpers from Python' block runs as printed (paper Sec. 4: k_t = 1.6203e-04)."""
+    block = README.split("## Using the helpers from Python", 1)[1].split("```python", 1)[1].split("```", 1)[0]
+    scope: dict = {}
+    exec(compile(block, "README.md", "exec"), scope)  # noqa: S102 - the README's own example
+    assert f"{scope['kt']:.4e}" == "1.6203e-04"
+    assert scope["w"].shape == (4, 1)
+    assert float(scope["load"]) <= 1.0
