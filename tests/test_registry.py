@@ -47,3 +47,12 @@ def test_every_registered_claim_is_well_formed():
 def test_claim_ids_carry_the_paper_numbering():
     for cid in registry():
         assert cid.startswith(("eq", "sec", "mc-")), cid
+
+
+def test_registry_order_follows_the_paper_not_the_import_order():
+    import omniproof.claims.sec4  # noqa: F401 - imported first on purpose
+
+    ids = list(registry())
+    assert ids[0] == "eq1"
+    assert ids.index("eq7") < ids.index("eq10") < ids.index("eq14") < ids.index("eq15-inside")
+    assert ids.index("eq15-inside") < ids.index("sec4-errors-converge") < ids.index("mc-derived-inputs-inside")

@@ -197,10 +197,16 @@ def _load() -> None:
         _loaded = True
 
 
+def _order(c: Claim) -> tuple[int, int]:
+    module = c.check.__module__.rsplit(".", 1)[-1]
+    rank = _CLAIM_MODULES.index(module) if module in _CLAIM_MODULES else len(_CLAIM_MODULES)
+    return rank, list(_REGISTRY).index(c.id)
+
+
 def registry() -> dict[str, Claim]:
-    """All registered claims by id, in the paper's reading order."""
+    """All registered claims by id, in the paper's reading order (whatever order modules were imported in)."""
     _load()
-    return dict(_REGISTRY)
+    return {c.id: c for c in sorted(_REGISTRY.values(), key=_order)}
 
 
 def get_claim(claim_id: str) -> Claim:
