@@ -58,12 +58,13 @@ def setup() -> None:
 
 
 def test_env() -> dict[str, str]:
-    """Environment for tests and notebook execution: stable kernel cell names, inline figures."""
+    """Environment for tests and notebook execution: fast mode, stable kernel cell names, inline figures."""
     env = dict(os.environ)
     env["IPYKERNEL_CELL_NAME"] = "<IPY-INPUT>"
     env.pop("MPLBACKEND", None)
     env["PYTHONHASHSEED"] = "0"
     env.setdefault("TQDM_DISABLE", "1")
+    env["OMNIPROOF_FAST"] = "1"  # tests and stored notebook outputs use the fast sizes
     return env
 
 
