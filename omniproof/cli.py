@@ -17,7 +17,7 @@ from collections.abc import Sequence
 __all__ = ["main", "build_parser", "UsageError"]
 
 # Modules that provide subcommands through ``add_cli(subparsers)``, in help order.
-_COMMAND_MODULES = ("omniproof.verify", "omniproof.reproduce", "omniproof.montecarlo", "omniproof.bench")
+_COMMAND_MODULES = ("omniproof.verify", "omniproof.reproduce", "omniproof.montecarlo_cli", "omniproof.bench")
 
 
 class UsageError(Exception):

@@ -33,27 +33,25 @@ Checks per trajectory, at every RK4 step ``t_k = k dt`` (not only at records):
 Same seed, same output byte for byte; a campaign split into chunks (:func:`run_chunk`) merges
 (:func:`merge`, :func:`merge_summaries`) to the unchunked totals, because every trajectory depends only
 on ``(seed, index)`` and numpy evaluates it elementwise.  :func:`replay` re-simulates one trajectory from
-its JSON case alone and reproduces its numbers.  :func:`kt_probe` multiplies k_t by factors above the
-bound (13) to measure how conservative it is.
+its JSON case alone and reproduces its numbers (:mod:`omniproof.replay`); :func:`omniproof.kt_probe.kt_probe`
+multiplies k_t by factors above the bound (13) to measure how conservative it is; the command line is
+:mod:`omniproof.montecarlo_cli`.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import sys
 import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from . import config
 from ._validate import check_choice, check_positive
-from .controller import VARIANTS, control
+from .controller import VARIANTS
 from .gains import kt_closed_form, kt_from_bound
 from .progress import progress
 from .references import SinusoidReference, random_reference
@@ -72,8 +70,6 @@ __all__ = [
     "Case",
     "TrajectoryResult",
     "Campaign",
-    "Witness",
-    "KtProbe",
     "default_samples",
     "default_horizon",
     "draw_case",
@@ -81,11 +77,6 @@ __all__ = [
     "run_campaign",
     "merge",
     "merge_summaries",
-    "replay",
-    "load_case",
-    "witness",
-    "kt_probe",
-    "add_cli",
 ]
 
 #: Sampled parameter ranges (lo, hi, distribution); see the module docstring.
@@ -729,342 +720,3 @@ def merge_summaries(parts: Iterable[dict[str, Any]]) -> dict[str, Any]:
     out["worst"] = worst["load"]
     out["worst_cases"] = worst
     return out
-
-
-# ------------------------------------------------------------------------------------ replay, witness
-
-
-def load_case(spec: str | dict[str, Any] | Case) -> Case:
-    """A case from a :class:`Case`, a dict, JSON text or a JSON file path.
-
-    A campaign summary is accepted too (its ``"worst"`` case is taken), and so is a k_t probe
-    summary (its ``"worst"`` case).
-    """
-    if isinstance(spec, Case):
-        return spec
-    if isinstance(spec, str):
-        text = spec.strip()
-        if not text.startswith("{"):
-            path = Path(text)
-            if not path.is_file():
-                raise ValueError(f"replay must be a JSON object or the path of a JSON file; no file {text!r}")
-            text = path.read_text()
-        try:
-            spec = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise ValueError(f"replay is not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}") from None
-    if isinstance(spec, dict) and "reference" not in spec and isinstance(spec.get("worst"), dict):
-        spec = spec["worst"]
-    return Case.from_dict(spec)
-
-
-def replay(case: str | dict[str, Any] | Case) -> TrajectoryResult:
-    """Re-simulate one trajectory alone from its case and return what it measured.
-
-    The numbers equal those of the campaign (the simulator works elementwise over robots).
-    """
-    c = load_case(case)
-    _, (res,) = _simulate_batch([replace(c, result=None)])
-    return res
-
-
-@dataclass(frozen=True)
-class Witness:
-    """A state on a replayed trajectory where a check is worst, re-evaluated through :func:`omniproof.control`.
-
-    Attributes
-    ----------
-    kind : str
-        ``"load"`` (largest input load), ``"lyapunov"`` (largest Vdot) or ``"gain"`` (smallest gain).
-    t : float
-        Step time of the state.
-    x_e, y_e, theta_e, v_xr, v_yr, omega_r : float
-        Errors (eq. 6) and reference inputs (eq. 4) there.
-    vx, vy, omega : float
-        Inputs of the law there, recomputed by :func:`omniproof.control`.
-    load : float
-        ``(|v_x| + |v_y| + d|omega|)/V`` from those inputs (eq. 3).
-    vdot : float
-        ``x_e xdot_e + y_e ydot_e + theta_e thetadot_e / k_t`` with the error dynamics (7): the exact
-        derivative of V (eq. 10) at that state, free of integration error.
-    kx, ky, k_theta : float
-        Gains returned by :func:`omniproof.control` there.
-    value : float
-        The quantity of ``kind``: load, vdot, or ``min(kx, ky, k_theta)``.
-    """
-
-    kind: str
-    t: float
-    x_e: float
-    y_e: float
-    theta_e: float
-    v_xr: float
-    v_yr: float
-    omega_r: float
-    vx: float
-    vy: float
-    omega: float
-    load: float
-    vdot: float
-    kx: float
-    ky: float
-    k_theta: float
-    value: float
-
-    def to_dict(self) -> dict[str, float | str]:
-        """JSON-ready dict."""
-        return dict(self.__dict__)
-
-
-def _vdot(xe, ye, te, vxr, vyr, wr, vx, vy, w, kt):
-    """Exact ``dV/dt`` of eq. (10) along the error dynamics (7)."""
-    xd = vxr * np.cos(te) - vyr * np.sin(te) + w * ye - vx
-    yd = vxr * np.sin(te) + vyr * np.cos(te) - w * xe - vy
-    td = wr - w
-    return xe * xd + ye * yd + te * td / kt
-
-
-def witness(case: str | dict[str, Any] | Case, kind: str = "load") -> Witness:
-    """Replay ``case`` recording every step and return the state where ``kind`` is worst.
-
-    The state's inputs, load, gains and exact Vdot are recomputed by :func:`omniproof.control` (the
-    validated numpy implementation), so a violation shown here is a concrete counterexample.
-    """
-    kind = check_choice("kind", kind, ("load", "lyapunov", "gain"))
-    c = load_case(case)
-    if kind == "load" and c.result is not None and c.result.max_load_time > 0:
-        c = replace(c, horizon=c.result.max_load_time)  # the worst load is at that step: stop there
-    c = replace(c, result=None)
-    sim, _ = _simulate_batch([c], record_every=1)
-    xe, ye, te = sim.x_e[:, 0], sim.y_e[:, 0], sim.theta_e[:, 0]
-    vxr, vyr, wr = sim.v_xr[:, 0], sim.v_yr[:, 0], sim.omega_r[:, 0]
-    if kind == "load":
-        k = int(np.argmax(sim.load[:, 0]))
-    elif kind == "lyapunov":
-        vd = _vdot(xe, ye, te, vxr, vyr, wr, sim.vx[:, 0], sim.vy[:, 0], sim.omega[:, 0], c.kt)
-        k = int(np.argmax(vd))
-    else:
-        k = int(np.argmin(np.minimum(np.minimum(sim.kx[:, 0], sim.ky[:, 0]), sim.k_theta[:, 0])))
-    p = [float(a[k]) for a in (xe, ye, te, vxr, vyr, wr)]
-    u = control(*p, V=c.V, d=c.d, kt=c.kt, eta1=c.eta1, eta2=c.eta2, eta3=c.eta3, variant=c.variant)
-    vx, vy, w = float(u.vx), float(u.vy), float(u.omega)
-    load = (abs(vx) + abs(vy) + c.d * abs(w)) / c.V
-    vdot = float(_vdot(*p, vx, vy, w, c.kt))
-    kx, ky, kth = float(u.kx), float(u.ky), float(u.k_theta)
-    value = {"load": load, "lyapunov": vdot, "gain": min(kx, ky, kth)}[kind]
-    return Witness(kind, float(sim.t[k]), *p, vx, vy, w, load, vdot, kx, ky, kth, value)
-
-
-# ---------------------------------------------------------------------------------------- k_t probe
-
-
-@dataclass(frozen=True)
-class KtProbe:
-    """k_t above the bound (13): the same trajectories with ``k_t = factor * k_t(rule)``.
-
-    Attributes
-    ----------
-    factors : tuple of float
-        The multipliers tried (ascending).
-    violations, b_outside, lyapunov_increases, negative_gains, converged : tuple of int
-        Per factor: (a) wheel-limit violations, trajectories whose point B (eq. 11) left the octahedron
-        (load_B >= 1, what (13) is meant to prevent), (b), (c) and (d) counts.
-    max_load, max_load_B : tuple of float
-        Per factor, largest input load and largest load of B.
-    largest_safe_factor : float or None
-        Largest factor such that it and every smaller factor tried showed no wheel-limit violation.
-    first_violating_factor : float or None
-        Smallest factor with a violation (None: none seen).
-    worst : dict or None
-        The worst-load case at ``first_violating_factor`` (replayable), else at the largest factor.
-    samples, seed, variant, kt_rule, horizon, dt :
-        Campaign settings.
-    """
-
-    factors: tuple[float, ...]
-    violations: tuple[int, ...]
-    b_outside: tuple[int, ...]
-    lyapunov_increases: tuple[int, ...]
-    negative_gains: tuple[int, ...]
-    converged: tuple[int, ...]
-    max_load: tuple[float, ...]
-    max_load_B: tuple[float, ...]
-    largest_safe_factor: float | None
-    first_violating_factor: float | None
-    worst: dict[str, Any] | None
-    samples: int
-    seed: int
-    variant: str
-    kt_rule: str
-    horizon: float
-    dt: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict."""
-        out = dict(self.__dict__)
-        for k, v in out.items():
-            if isinstance(v, tuple):
-                out[k] = list(v)
-        return out
-
-    def table_lines(self) -> list[str]:
-        """The probe table, rounded."""
-        lines = [
-            f"k_t probe ({self.variant}, {self.samples} trajectories, seed {self.seed}, horizon {self.horizon:g} s, "
-            f"k_t = factor x {self.kt_rule})",
-            f"{'factor':>8}  {'violations':>10}  {'B outside':>9}  {'max load':>9}  {'max load B':>10}  "
-            f"{'V incr.':>7}  {'neg. gains':>10}  {'converged':>9}",
-        ]
-        for i, f in enumerate(self.factors):
-            lines.append(
-                f"{f:>8g}  {self.violations[i]:>10d}  {self.b_outside[i]:>9d}  {self.max_load[i]:>9.4f}  "
-                f"{self.max_load_B[i]:>10.4f}  {self.lyapunov_increases[i]:>7d}  {self.negative_gains[i]:>10d}  "
-                f"{self.converged[i]:>9d}"
-            )
-        safe = "none" if self.largest_safe_factor is None else f"{self.largest_safe_factor:g}"
-        first = "none" if self.first_violating_factor is None else f"{self.first_violating_factor:g}"
-        lines.append(f"largest factor without violation: {safe}; first factor with a violation: {first}")
-        return lines
-
-
-def kt_probe(
-    samples: int | None = None,
-    seed: int = 0,
-    *,
-    factors: Sequence[float] = PROBE_FACTORS,
-    variant: str = "derived",
-    horizon: float | None = None,
-    dt: float = DT,
-    kt_rule: str = "closed-form",
-) -> KtProbe:
-    """Run the same trajectories with ``k_t = factor * k_t(rule)`` for each factor (eq. 13 conservativeness).
-
-    Defaults: ``samples`` 2000 (fast mode 120), ``horizon`` 20 s (fast mode 10 s): the bound (13)
-    protects the initial transient, where the errors, and hence the k_t term of B, are largest
-    (``V(t) <= V(0)``).  All factors of one eta combination run in one simulator call.
-    """
-    samples = config.pick(2000, 120) if samples is None else _check_int("samples", samples, 1)
-    horizon = config.pick(20.0, 10.0) if horizon is None else horizon
-    dt, horizon = _check_dt_horizon(dt, horizon)
-    seed = _check_int("seed", seed, 0)
-    variant = check_choice("variant", variant, VARIANTS)
-    kt_rule = check_choice("kt_rule", kt_rule, KT_RULES)
-    fs = tuple(sorted(check_positive("factors", f) for f in factors))
-    if not fs:
-        raise ValueError("factors must contain at least one factor > 0")
-    base = [draw_case(seed, i, variant=variant, kt_rule=kt_rule, dt=dt, horizon=horizon) for i in range(samples)]
-    cases = [replace(c, kt_factor=f, kt=f * c.kt) for f in fs for c in base]
-    done = _run_cases(cases, desc="k_t probe")
-    per = [done[i * samples : (i + 1) * samples] for i in range(len(fs))]
-    viol = tuple(sum(not c.result.load_ok for c in p) for p in per)
-    safe = None
-    for f, v in zip(fs, viol, strict=True):
-        if v:
-            break
-        safe = f
-    first = next((f for f, v in zip(fs, viol, strict=True) if v), None)
-    j = fs.index(first) if first is not None else len(fs) - 1
-    worst = max(per[j], key=lambda c: _key("load", c.index, c.result))
-    return KtProbe(
-        factors=fs,
-        violations=viol,
-        b_outside=tuple(sum(c.result.max_load_B >= 1.0 for c in p) for p in per),
-        lyapunov_increases=tuple(sum(not c.result.lyapunov_ok for c in p) for p in per),
-        negative_gains=tuple(sum(not c.result.gains_ok for c in p) for p in per),
-        converged=tuple(sum(c.result.converged for c in p) for p in per),
-        max_load=tuple(max(c.result.max_load for c in p) for p in per),
-        max_load_B=tuple(max(c.result.max_load_B for c in p) for p in per),
-        largest_safe_factor=safe,
-        first_violating_factor=first,
-        worst=worst.to_dict(),
-        samples=samples,
-        seed=seed,
-        variant=variant,
-        kt_rule=kt_rule,
-        horizon=horizon,
-        dt=dt,
-    )
-
-
-# ----------------------------------------------------------------------------------------------- CLI
-
-
-def _cmd(args: argparse.Namespace) -> int:
-    if args.fast:
-        config.set_fast_mode(True)
-    if args.replay is not None:
-        case = load_case(args.replay)
-        t0 = time.perf_counter()
-        res = replay(case)
-        out = {"case": replace(case, result=None).to_dict(), "result": res.to_dict()}
-        if case.result is not None:
-            out["reproduces"] = res.to_dict() == case.result.to_dict()
-        if args.json:
-            print(json.dumps(out, indent=2))
-        else:
-            print(
-                f"replay of trajectory {case.index} (seed {case.seed}, {case.variant}): max load {res.max_load:.6f}, "
-                f"max relative V increase {res.lyapunov_increase_rel:.3g}, min gain {res.min_gain:.4g}, "
-                f"final error {res.final_error:.3g}; checks (a) {res.load_ok} (b) {res.lyapunov_ok} "
-                f"(c) {res.gains_ok} (d) {res.converged}"
-            )
-            if "reproduces" in out:
-                print(f"reproduces the stored result exactly: {out['reproduces']}")
-            print(f"{time.perf_counter() - t0:.1f} s (wall)", file=sys.stderr)
-        return 0
-    samples = args.samples
-    if samples is not None:
-        samples = _check_int("samples", samples, 1)
-    if args.kt_probe:
-        probe = kt_probe(
-            samples, args.seed, factors=args.factors, variant=args.variant, horizon=args.horizon, dt=args.dt,
-            kt_rule=args.kt_rule,
-        )  # fmt: skip
-        if args.json:
-            print(json.dumps(probe.to_dict(), indent=2))
-        else:
-            print("\n".join(probe.table_lines()))
-        return 0
-    if args.merge:
-        parts = []
-        for name in args.merge:
-            path = Path(name)
-            if not path.is_file():
-                raise ValueError(f"merge must name JSON files of chunk summaries; no file {name!r}")
-            try:
-                parts.append(json.loads(path.read_text()))
-            except json.JSONDecodeError as exc:
-                raise ValueError(f"merge file {name!r} is not valid JSON: {exc.msg}") from None
-        print(json.dumps(merge_summaries(parts), indent=2))
-        return 0
-    camp = run_chunk(
-        args.seed, args.chunk, args.chunks, samples=samples, variant=args.variant, horizon=args.horizon, dt=args.dt,
-        kt_rule=args.kt_rule, kt_factor=args.kt_factor,
-    )  # fmt: skip
-    if args.json:
-        print(camp.to_json())
-    else:
-        print("\n".join(camp.summary_lines()))
-        print(f"{camp.seconds:.1f} s (wall)", file=sys.stderr)
-    return 0
-
-
-def add_cli(sub: argparse._SubParsersAction) -> None:
-    """Register the ``montecarlo`` subcommand."""
-    p = sub.add_parser("montecarlo", help="Monte Carlo campaign of the constrained law (eq. 15)")
-    p.add_argument("--samples", type=int, default=None, help="number of trajectories (default 10000; --fast 300)")
-    p.add_argument("--seed", type=int, default=0, help="campaign seed (>= 0)")
-    p.add_argument("--variant", choices=VARIANTS, default="derived", help="law as derived or eq. (15) as printed")
-    p.add_argument("--horizon", type=float, default=None, help="horizon in s (default 60; --fast 30)")
-    p.add_argument("--dt", type=float, default=DT, help=f"RK4 step in s (default {DT:g})")
-    p.add_argument("--kt-factor", type=float, default=1.0, help="multiply k_t by this factor (default 1)")
-    p.add_argument("--kt-rule", choices=KT_RULES, default="closed-form", help="k_t by eq. (14) or eq. (13)")
-    p.add_argument("--kt-probe", action="store_true", help="run the k_t conservativeness probe over --factors")
-    p.add_argument("--factors", type=float, nargs="+", default=list(PROBE_FACTORS), help="k_t probe factors")
-    p.add_argument("--chunk", type=int, default=0, help="run only chunk i (0-based) of --chunks")
-    p.add_argument("--chunks", type=int, default=1, help="split the campaign into this many chunks")
-    p.add_argument("--merge", nargs="+", metavar="FILE", help="merge chunk summaries (--json output) into one")
-    p.add_argument("--replay", metavar="JSON|FILE", help="re-simulate one case (a worst case) alone")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.add_argument("--fast", action="store_true", help="fast-mode sizes (same code)")
-    p.set_defaults(func=_cmd)

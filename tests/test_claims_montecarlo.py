@@ -8,6 +8,7 @@ import pytest
 from omniproof import montecarlo as mc
 from omniproof.claims import registry
 from omniproof.controller import control
+from omniproof.replay import replay
 
 EXPECTED = {
     "mc-derived-inputs-inside": "verified",
@@ -61,7 +62,7 @@ def test_printed_load_counterexample_replays(claim_result):
     """The worst printed trajectory replays alone, and its worst state leaves the octahedron through control()."""
     cex = claim_result("mc-printed-inputs-inside").counterexample
     case, w = cex["case"], cex["witness"]
-    assert mc.replay(case).to_dict() == case["result"]
+    assert replay(case).to_dict() == case["result"]
     u = _control_at(case, w)
     load = (abs(float(u.vx)) + abs(float(u.vy)) + case["d"] * abs(float(u.omega))) / case["V"]
     assert load > 1 + mc.LOAD_TOL

@@ -12,6 +12,8 @@ from omniproof import montecarlo as mc
 from omniproof.cli import main
 from omniproof.controller import control
 from omniproof.gains import kt_closed_form, kt_from_bound
+from omniproof.kt_probe import kt_probe
+from omniproof.replay import replay, witness
 
 # Small campaigns: 12 trajectories (two of each eta combination), 2 s horizon.
 N, T = 12, 2.0
@@ -83,7 +85,7 @@ def test_replay_reproduces_worst_case(small):
     for kind in ("load", "lyapunov", "gain", "convergence"):
         worst = small.worst(kind)
         text = json.dumps(worst.to_dict())
-        assert mc.replay(text) == worst.result, kind
+        assert replay(text) == worst.result, kind
 
 
 def test_replay_cli_from_file(small, tmp_path, capsys):
@@ -97,7 +99,7 @@ def test_replay_cli_from_file(small, tmp_path, capsys):
 
 def test_witness_recomputes_state_through_control(small):
     """The witness state, fed to omniproof.control, gives the load and gains the witness reports."""
-    w = mc.witness(small.worst("load"), "load")
+    w = witness(small.worst("load"), "load")
     c = small.worst("load")
     u = control(
         w.x_e, w.y_e, w.theta_e, w.v_xr, w.v_yr, w.omega_r,
@@ -108,13 +110,13 @@ def test_witness_recomputes_state_through_control(small):
 
 
 def test_kt_probe_small():
-    p = mc.kt_probe(N, 7, factors=(10000.0, 1.0), horizon=T)
+    p = kt_probe(N, 7, factors=(10000.0, 1.0), horizon=T)
     assert p.factors == (1.0, 10000.0)
     assert p.violations[0] == 0 and p.b_outside[0] == 0  # the bound (13) keeps B and the inputs inside
     assert p.max_load_B[1] > p.max_load_B[0]  # a larger k_t moves B outward
     if p.violations[1]:
         assert p.largest_safe_factor == 1.0 and p.first_violating_factor == 10000.0
-        assert mc.replay(p.worst) == mc.TrajectoryResult.from_dict(p.worst["result"])
+        assert replay(p.worst) == mc.TrajectoryResult.from_dict(p.worst["result"])
     else:
         assert p.largest_safe_factor == 10000.0 and p.first_violating_factor is None
     json.dumps(p.to_dict())

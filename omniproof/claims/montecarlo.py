@@ -5,8 +5,8 @@ Ids: ``mc-derived-inputs-inside``, ``mc-derived-lyapunov``, ``mc-derived-gains-n
 ``mc-kt-conservativeness`` (k_t above the bound (13)).  Method: simulation (fixed-step RK4 over random
 references satisfying eq. (5), random initial poses, random V, d, eps, alpha, mu, three etas;
 :mod:`omniproof.montecarlo`).  Evidence, not proof; a violation found is a refutation whose worst case
-replays alone (:func:`omniproof.montecarlo.replay`) and whose worst state replays through
-:func:`omniproof.control` (:func:`omniproof.montecarlo.witness`).
+replays alone (:func:`omniproof.replay.replay`) and whose worst state replays through
+:func:`omniproof.control` (:func:`omniproof.replay.witness`).
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ import functools
 from dataclasses import replace
 
 from .. import config
+from ..kt_probe import KtProbe, kt_probe
 from ..montecarlo import (
     CONV_TOL,
     ETA_COMBOS,
@@ -24,14 +25,11 @@ from ..montecarlo import (
     PROBE_FACTORS,
     RANGES,
     Campaign,
-    KtProbe,
     default_horizon,
     default_samples,
-    kt_probe,
-    replay,
     run_campaign,
-    witness,
 )
+from ..replay import replay, witness
 from . import Outcome, claim, decide
 
 __all__ = ["SEED", "campaign", "probe"]
