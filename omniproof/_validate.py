@@ -16,6 +16,7 @@ __all__ = [
     "check_open_interval",
     "check_finite_array",
     "check_choice",
+    "check_arrays",
 ]
 
 
@@ -53,7 +54,7 @@ def check_finite_array(name: str, value: Any, *, allow_empty: bool = False) -> n
         raise ValueError(f"{name} must not be empty (allowed: at least one finite value); got an empty array")
     if not np.all(np.isfinite(arr)):
         bad = arr[~np.isfinite(arr)].ravel()[0]
-        raise ValueError(f"{name} must be finite (allowed range: -inf < {name} < inf); got {bad!r}")
+        raise ValueError(f"{name} must be finite (allowed range: -inf < {name} < inf); got {float(bad)!r}")
     return arr
 
 
@@ -62,3 +63,16 @@ def check_choice(name: str, value: Any, choices: tuple[str, ...]) -> str:
     if value not in choices:
         raise ValueError(f"{name} must be one of {', '.join(map(repr, choices))}; got {value!r}")
     return value
+
+
+def check_arrays(**named: Any) -> list[np.ndarray]:
+    """Check each named value is a non-empty finite array and that all broadcast together.
+
+    Returns the arrays broadcast to their common shape (read-only views), in the order given.
+    """
+    arrays = {name: check_finite_array(name, value) for name, value in named.items()}
+    try:
+        return list(np.broadcast_arrays(*arrays.values()))
+    except ValueError:
+        shapes = ", ".join(f"{k} {v.shape}" for k, v in arrays.items())
+        raise ValueError(f"{', '.join(arrays)} must have broadcastable shapes; got {shapes}") from None

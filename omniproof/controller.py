@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validate import check_choice, check_finite_array, check_positive
+from ._validate import check_arrays, check_choice, check_positive
 from .eta import EtaFunction, get_eta
 
 __all__ = ["ControlResult", "control", "control_eq9", "sinc", "VARIANTS"]
@@ -167,14 +167,8 @@ def control(
     d = check_positive("d", d)
     kt = check_positive("kt", kt)
     variant = check_choice("variant", variant, VARIANTS)
-    arrays = {}
-    for name, val in (("xe", xe), ("ye", ye), ("theta_e", theta_e), ("vxr", vxr), ("vyr", vyr), ("wr", wr)):
-        arrays[name] = check_finite_array(name, val)
-    try:
-        np.broadcast_shapes(*(a.shape for a in arrays.values()))
-    except ValueError:
-        shapes = ", ".join(f"{k}{v.shape}" for k, v in arrays.items())
-        raise ValueError(f"xe, ye, theta_e, vxr, vyr, wr must have broadcastable shapes; got {shapes}") from None
+    names = ("xe", "ye", "theta_e", "vxr", "vyr", "wr")
+    arrays = dict(zip(names, check_arrays(xe=xe, ye=ye, theta_e=theta_e, vxr=vxr, vyr=vyr, wr=wr), strict=True))
     ref_load = (np.abs(arrays["vxr"]) + np.abs(arrays["vyr"]) + d * np.abs(arrays["wr"])) / V
     if np.any(ref_load >= 1.0):
         j = int(np.argmax(ref_load))
@@ -196,8 +190,9 @@ def control_eq9(xe, ye, theta_e, vxr, vyr, wr, *, kx, ky, k_theta, kt) -> Contro
     ``omega = omega_r + k_t (v_xr y_e - v_yr x_e) sin(theta_e)/theta_e + k_theta theta_e`` (eq. 9).
     ``load_B`` is returned as NaN (no octahedron is involved).
     """
-    xe, ye, te, vxr, vyr, wr, kx, ky, kth = np.broadcast_arrays(
-        *(np.asarray(a, dtype=float) for a in (xe, ye, theta_e, vxr, vyr, wr, kx, ky, k_theta))
+    kt = check_positive("kt", kt)
+    xe, ye, te, vxr, vyr, wr, kx, ky, kth = check_arrays(
+        xe=xe, ye=ye, theta_e=theta_e, vxr=vxr, vyr=vyr, wr=wr, kx=kx, ky=ky, k_theta=k_theta
     )
     c = np.cos(te)
     wB = wr + kt * (vxr * ye - vyr * xe) * sinc(te)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from ._validate import check_finite_array, check_positive
+from ._validate import check_arrays, check_positive
 
 __all__ = [
     "rotation",
@@ -64,17 +64,14 @@ def wheel_speeds(vx: np.ndarray, vy: np.ndarray, omega: np.ndarray, *, d: float)
         Shape ``(4,) + broadcast shape``; row ``i - 1`` is ``v_iw``.
     """
     d = check_positive("d", d)
-    vx = check_finite_array("vx", vx)
-    vy = check_finite_array("vy", vy)
-    omega = check_finite_array("omega", omega)
-    vx, vy, omega = np.broadcast_arrays(vx, vy, omega)
+    vx, vy, omega = check_arrays(vx=vx, vy=vy, omega=omega)
     dw = d * omega
     return np.stack([vx - vy - dw, vx + vy + dw, vx + vy - dw, vx - vy + dw])
 
 
 def body_to_world(theta: np.ndarray, vx: np.ndarray, vy: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """Numeric eq. (1): world-frame rates (xdot, ydot, thetadot), shape ``(3,) + broadcast shape``."""
-    theta, vx, vy, omega = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (theta, vx, vy, omega)))
+    theta, vx, vy, omega = check_arrays(theta=theta, vx=vx, vy=vy, omega=omega)
     c, s = np.cos(theta), np.sin(theta)
     return np.stack([c * vx - s * vy, s * vx + c * vy, omega])
 

@@ -131,7 +131,7 @@ def test_non_finite_errors_are_rejected(bad):
 
 
 def test_unbroadcastable_shapes_are_rejected():
-    with pytest.raises(ValueError, match=r"broadcastable shapes.*xe\(2,\).*ye\(3,\)"):
+    with pytest.raises(ValueError, match=r"broadcastable shapes.*xe \(2,\).*ye \(3,\)"):
         control(np.zeros(2), np.zeros(3), 0.0, 0.1, 0.1, 0.1, **KW)
 
 

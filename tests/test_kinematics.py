@@ -118,3 +118,15 @@ def test_eq3_octahedron_vertices_reach_the_wheel_limit():
 def test_eq3_octahedron_vertices_rejects(kw, name):
     with pytest.raises(ValueError, match=rf"^{name} must be finite and > 0"):
         octahedron_vertices(**kw)
+
+
+def test_eq2_wheel_speeds_names_the_unbroadcastable_parameters():
+    with pytest.raises(ValueError, match=r"vx, vy, omega must have broadcastable shapes; got vx \(2,\), vy \(3,\)"):
+        wheel_speeds(np.zeros(2), np.zeros(3), 0.0, d=0.7)
+
+
+def test_eq1_body_to_world_rejects_nan():
+    from omniproof.kinematics import body_to_world
+
+    with pytest.raises(ValueError, match=r"theta must be finite.*got nan"):
+        body_to_world(float("nan"), 0.0, 0.0, 0.0)
