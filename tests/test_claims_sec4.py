@@ -66,3 +66,11 @@ def test_replay_state_through_public_control(claim_result):
     assert abs(st["load"] - runs["tanh"]["max_load"]) < 1e-12  # the peak is at t = 0
     st2 = replay_state("printed", "tanh", 0.5)
     assert 0 < st2["load"] <= 1.0
+
+
+def test_sec4_figure_labels_corrected(claim_result):
+    """paper Sec. 4: both captions read 'Fig. 4.' while the text cites Fig.3 and Fig.4."""
+    r = claim_result("sec4-figure-labels")
+    assert r.verdict == "corrected"
+    assert r.data == {"caption_numbers": [4, 4], "cited": [3, 4]}
+    assert r.corrected.startswith("Fig. 3. Tracking trajectory and tracking errors.")

@@ -212,3 +212,44 @@ def check_sec4_lyapunov():
         f"({', '.join(f'{r.eta}: ' + '/'.join(f'{g:.3f}' for g in r.min_gains) for r in rows)}).\n\n" + _table(rows)
     )
     return decide(ok, evidence, counterexample=cex, details=details, data=_data(rows))
+
+
+# The two figure captions and the sentences of Sec. 4 that cite them, as printed.
+_CAPTIONS = ("Fig. 4. Tracking trajectory and tracking errors.", "Fig. 4. Tracking velocity and control inputs.")
+_CITATIONS = (
+    "The simulation results are presented in Fig.3 and Fig.4.",
+    "Fig.3 and Fig.4 show that the tracking errors will converge to zero with the control law (15)",
+)
+
+
+@claim(
+    "sec4-figure-labels",
+    section="4",
+    statement="Captions: " + " / ".join(_CAPTIONS) + " Text: " + " ".join(_CITATIONS),
+    method="text consistency",
+    assumptions=("captions and citations as in the text we have (converted from the typeset paper)",),
+)
+def check_sec4_figure_labels():
+    import re
+
+    numbers = [int(re.match(r"Fig\. (\d+)\.", c).group(1)) for c in _CAPTIONS]
+    cited = sorted({int(n) for s in _CITATIONS for n in re.findall(r"Fig\.\s?(\d+)", s)})
+    labels_ok = len(set(numbers)) == len(numbers) and sorted(numbers) == cited
+    corrected_numbers = cited if len(cited) == len(_CAPTIONS) else None
+    corrected = None
+    if corrected_numbers:
+        corrected = "; ".join(
+            f"Fig. {n}. {c.split('. ', 2)[2]}" for n, c in zip(corrected_numbers, _CAPTIONS, strict=True)
+        )
+    return decide(
+        labels_ok,
+        f"caption numbers {numbers} vs figures cited {cited}: "
+        + ("consistent" if labels_ok else f"the first caption should read Fig. {cited[0]}"),
+        corrected_holds=corrected is not None and not labels_ok,
+        corrected=corrected,
+        details=(
+            "The trajectory/errors figure is cited as Fig. 3 (Figs. 3-4 of the text), but both captions read "
+            "'Fig. 4.'. omniproof's `reproduce` writes them as `fig3_trajectory_errors.png` and `fig4_inputs.png`."
+        ),
+        data={"caption_numbers": numbers, "cited": cited},
+    )
