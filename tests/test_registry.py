@@ -56,3 +56,39 @@ def test_registry_order_follows_the_paper_not_the_import_order():
     assert ids[0] == "eq1"
     assert ids.index("eq7") < ids.index("eq10") < ids.index("eq14") < ids.index("eq15-inside")
     assert ids.index("eq15-inside") < ids.index("sec4-errors-converge") < ids.index("mc-derived-inputs-inside")
+
+
+def test_a_crashing_check_is_reported_and_verify_exits_1(monkeypatch, capsys):
+    """A check that raises gives verdict inconclusive with the error kept, and `verify` exits non-zero."""
+    import omniproof.claims as claims
+    from omniproof.cli import main
+
+    def boom():
+        raise RuntimeError("deliberate")
+
+    reg = dict(claims._REGISTRY)
+    reg["eq-crash"] = claims.Claim("eq-crash", "0", "a check that crashes", "sampling", (), boom)
+    monkeypatch.setattr(claims, "_REGISTRY", reg)
+    r = claims.run_claim("eq-crash")
+    assert r.verdict == "inconclusive" and r.error == "RuntimeError: deliberate"
+    assert main(["verify", "--only", "eq-crash"]) == 1
+    err = capsys.readouterr().err
+    assert "crashed: eq-crash" in err
+
+
+def test_verify_json_and_report(tmp_path, capsys):
+    """`verify --json --only` prints the documented keys; `--report` writes report.md and the figures."""
+    import json
+
+    from omniproof.cli import main
+
+    assert main(["verify", "--only", "eq3-octahedron", "eq15-printed-inside", "--json", "--report", str(tmp_path)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert [r["id"] for r in out] == ["eq3-octahedron", "eq15-printed-inside"]
+    for r in out:
+        assert {"id", "verdict", "method", "statement", "evidence", "seconds"} <= set(r)
+    assert out[1]["verdict"] == "refuted" and out[1]["counterexample"]
+    text = (tmp_path / "report.md").read_text()
+    assert "| [eq15-printed-inside]" in text and "**Counterexample**" in text
+    assert (tmp_path / "fig2_octahedron.png").stat().st_size > 1000
+    assert (tmp_path / "fig3_trajectory_errors.png").stat().st_size > 1000
