@@ -259,6 +259,13 @@ def run_bench(
     if isinstance(subset, bool) or int(subset) != subset or not 1 <= subset <= 16:
         raise ValueError(f"subset must be an integer in [1, 16]; got {subset!r}")
     subset = min(int(subset), robots)
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be an integer >= 0; got {seed!r}")
+    n_threads = fastsim.nb.config.NUMBA_NUM_THREADS
+    if threads is not None and (
+        isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or not 1 <= threads <= n_threads
+    ):
+        raise ValueError(f"threads must be an integer in [1, {n_threads}]; got {threads!r}")
 
     compile_seconds = fastsim.warm_up()
     ref = sec4_reference()

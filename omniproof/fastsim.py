@@ -59,7 +59,8 @@ import numpy as np
 from ._validate import check_choice, check_finite_array, check_positive
 from .controller import VARIANTS
 from .eta import ETAS
-from .references import SinusoidReference, sec4_reference
+from .references import SinusoidReference, per_robot, sec4_reference
+from .simulation import _check_pose0, _check_record_every, _check_steps, _require_reference
 
 __all__ = [
     "ETA_CODES",
@@ -555,12 +556,8 @@ def _eta_numpy(code: int, b: np.ndarray) -> np.ndarray:
 
 
 def _per_robot(name: str, value, n: int) -> np.ndarray:
-    arr = check_finite_array(name, value).ravel()
-    if arr.size not in (1, n):
-        raise ValueError(f"{name} must be a scalar or have one value per robot (N = {n}); got size {arr.size}")
-    if np.any(arr <= 0):
-        raise ValueError(f"{name} must be > 0 (allowed range: 0 < {name} < inf); got {arr[arr <= 0][0]!r}")
-    return np.ascontiguousarray(np.broadcast_to(arr, (n,)), dtype=float)
+    """:func:`omniproof.references.per_robot` as a C-contiguous float array of shape ``(n,)``."""
+    return np.ascontiguousarray(per_robot(name, value, n), dtype=float)
 
 
 def rhs_fast(
@@ -718,7 +715,9 @@ def simulate_fast(
     Parameters
     ----------
     reference : SinusoidReference
-        One reference shared by all robots (``n_robots == 1``), e.g. :func:`omniproof.references.sec4_reference`.
+        One reference shared by all robots (``n_robots == 1``), e.g. :func:`omniproof.references.sec4_reference`;
+        its load ``(|v_xr| + |v_yr| + d|omega_r|)/V`` must stay below 1 (eq. 5; checked as in
+        :func:`omniproof.simulation.simulate` without ``eps``).
     pose0 : array_like
         Initial pose ``(x, y, theta)``: shape ``(3,)`` (shared) or ``(N, 3)``.
     V, d, kt : float or array of shape (N,)
@@ -749,31 +748,19 @@ def simulate_fast(
     reference = _shared_reference(reference)
     variant = check_choice("variant", variant, VARIANTS)
     c1, c2, cw, label = _eta_codes(eta, eta1, eta2, eta3, variant)
-    dt = check_positive("dt", dt)
-    T = check_positive("T", T)
-    ratio = T / dt
-    n_steps = int(round(ratio))
-    if n_steps < 1 or abs(ratio - n_steps) > 1e-9 * max(1.0, ratio):
-        raise ValueError(
-            f"T/dt must be a positive integer number of steps; got T = {T!r}, dt = {dt!r} (T/dt = {ratio!r})"
-        )
-    if record_every is None:
-        record_every = n_steps
-    if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)) or record_every < 1:
-        raise ValueError(f"record_every must be an integer >= 1 or None; got {record_every!r}")
-    record_every = int(record_every)
+    dt, T = check_positive("dt", dt), check_positive("T", T)
+    n_steps = _check_steps(T, dt)
+    record_every = _check_record_every(record_every, n_steps)
     if n_steps % record_every:
         raise ValueError(f"record_every must divide T/dt = {n_steps}; got {record_every}")
-    p0 = check_finite_array("pose0", pose0)
-    if p0.ndim == 1:
-        p0 = p0[None, :]
-    if p0.ndim != 2 or p0.shape[1] != 3:
-        raise ValueError(f"pose0 must have shape (3,) or (N, 3) (x, y, theta per robot); got {p0.shape}")
+    p0 = _check_pose0(pose0)
     n = max(p0.shape[0], np.size(V), np.size(d), np.size(kt))
     if p0.shape[0] not in (1, n):
         raise ValueError(f"pose0 must have one row or N = {n} rows; got {p0.shape[0]}")
     pose = np.ascontiguousarray(np.broadcast_to(p0, (n, 3)), dtype=float)
     Vv, dv, ktv = (_per_robot(k, v, n) for k, v in (("V", V), ("d", d), ("kt", kt)))
+    # the law needs the reference inside the octahedron (eq. 5 with eps -> 0), as simulation.simulate checks
+    _require_reference(reference, Vv, dv, None, dt, n_steps)
     if threads is not None and (isinstance(threads, bool) or not 1 <= int(threads) <= nb.config.NUMBA_NUM_THREADS):
         raise ValueError(f"threads must be an integer in [1, {nb.config.NUMBA_NUM_THREADS}]; got {threads!r}")
     if isinstance(refine, bool) or not isinstance(refine, (int, np.integer)) or not 1 <= refine <= 1024:

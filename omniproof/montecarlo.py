@@ -25,17 +25,18 @@ Checks per trajectory, at every RK4 step ``t_k = k dt`` (not only at records):
     the discrete values carry the RK4 local error.  Measured at dt = 1e-2 (seed 2026): the largest step
     increase over 10,000 derived trajectories is 2.5e-10 V(0), and halving dt shrinks such increases by
     about 32 (local error ~ dt^5), while the real increases of the printed law, seen from 1.7e-5 V(0) up
-    (2,000 trajectories), only halve (one step of ``Vdot > 0``); 1e-8 lies in the empty gap between.  :func:`witness`
-    confirms a real increase by ``Vdot > 0`` at a replayed state;
+    (2,000 trajectories), only halve (one step of ``Vdot > 0``); 1e-8 lies in the empty gap between.
+    :func:`omniproof.replay.witness` confirms a real increase by ``Vdot > 0`` at a replayed state;
 (c) ``k_x, k_y, k_theta >= 0`` exactly (no tolerance: ``fl(fl(a + b) - a)`` keeps the sign of ``b``);
 (d) convergence: ``max(|x_e|, |y_e|, |theta_e|) <= CONV_TOL = 1e-3`` from some time on up to the horizon.
 
 Same seed, same output byte for byte; a campaign split into chunks (:func:`run_chunk`) merges
 (:func:`merge`, :func:`merge_summaries`) to the unchunked totals, because every trajectory depends only
-on ``(seed, index)`` and numpy evaluates it elementwise.  :func:`replay` re-simulates one trajectory from
-its JSON case alone and reproduces its numbers (:mod:`omniproof.replay`); :func:`omniproof.kt_probe.kt_probe`
-multiplies k_t by factors above the bound (13) to measure how conservative it is; the command line is
-:mod:`omniproof.montecarlo_cli`.
+on ``(seed, index)`` and numpy evaluates it elementwise.  :func:`omniproof.replay.replay` re-simulates one
+trajectory from its JSON case alone and reproduces its numbers; :func:`omniproof.kt_probe.kt_probe`
+multiplies k_t by factors above the bound (13) (:data:`PROBE_FACTORS`) to measure how conservative it is;
+the command line is :mod:`omniproof.montecarlo_cli`.  Those modules share this one's batch simulator
+(``_simulate_batch``, ``_run_cases``) and validators (``_check_int``, ``_check_dt_horizon``).
 """
 
 from __future__ import annotations
@@ -270,7 +271,7 @@ class Case:
         return (self.eta1, self.eta2, self.eta3)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict with everything :func:`replay` needs."""
+        """JSON-ready dict with everything :func:`omniproof.replay.replay` needs."""
         ref = self.reference
         return {
             "index": self.index,
@@ -701,9 +702,17 @@ _MAX_KEYS = ("max_load", "max_load_B", "max_lyapunov_increase_relative", "max_fi
 
 def merge_summaries(parts: Iterable[dict[str, Any]]) -> dict[str, Any]:
     """Merge the JSON summaries (:meth:`Campaign.to_dict`) of all chunks into the unchunked summary."""
-    parts = sorted(parts, key=lambda p: p["chunk"])
+    parts = list(parts)
     if not parts:
         raise ValueError("parts must contain at least one chunk summary")
+    need = ("chunk", "chunks", *_SUM_KEYS, *_MAX_KEYS, "min_gain", "worst_cases")
+    for i, p in enumerate(parts):
+        if not isinstance(p, dict):
+            raise ValueError(f"parts[{i}] must be a chunk summary (JSON object); got {type(p).__name__}")
+        missing = [k for k in need if k not in p]
+        if missing:
+            raise ValueError(f"parts[{i}] is not a chunk summary (montecarlo --json): missing {', '.join(missing)}")
+    parts = sorted(parts, key=lambda p: p["chunk"])
     if [p["chunk"] for p in parts] != list(range(parts[0]["chunks"])):
         raise ValueError(f"parts must be chunks 0..{parts[0]['chunks'] - 1} once each")
     out = dict(parts[0])

@@ -68,6 +68,28 @@ def _check_pose0(pose0) -> np.ndarray:
     return p
 
 
+def _check_steps(T: float, dt: float) -> int:
+    """Number of RK4 steps ``T/dt``; ValueError unless it is a positive integer (to 1e-9 relative)."""
+    dt = check_positive("dt", dt)
+    T = check_positive("T", T)
+    ratio = T / dt
+    n_steps = int(round(ratio))
+    if n_steps < 1 or abs(ratio - n_steps) > 1e-9 * max(1.0, ratio):
+        raise ValueError(
+            f"T/dt must be a positive integer number of steps; got T = {T!r}, dt = {dt!r} (T/dt = {ratio!r})"
+        )
+    return n_steps
+
+
+def _check_record_every(record_every, n_steps: int) -> int:
+    """Record interval in steps: an integer >= 1, or None for ``n_steps`` (only 0 and T)."""
+    if record_every is None:
+        return n_steps
+    if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)) or record_every < 1:
+        raise ValueError(f"record_every must be an integer >= 1 or None; got {record_every!r}")
+    return int(record_every)
+
+
 def _n_robots(reference: SinusoidReference, pose0: np.ndarray, *params) -> int:
     sizes = {reference.n_robots, pose0.shape[0], *(np.size(p) for p in params)} - {1}
     if len(sizes) > 1:
@@ -299,17 +321,8 @@ def simulate(
     dt = check_positive("dt", dt)
     T = check_positive("T", T)
     tol = check_positive("tol", tol)
-    ratio = T / dt
-    n_steps = int(round(ratio))
-    if n_steps < 1 or abs(ratio - n_steps) > 1e-9 * max(1.0, ratio):
-        raise ValueError(
-            f"T/dt must be a positive integer number of steps; got T = {T!r}, dt = {dt!r} (T/dt = {ratio!r})"
-        )
-    if record_every is None:
-        record_every = n_steps
-    if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)) or record_every < 1:
-        raise ValueError(f"record_every must be an integer >= 1 or None; got {record_every!r}")
-    record_every = int(record_every)
+    n_steps = _check_steps(T, dt)
+    record_every = _check_record_every(record_every, n_steps)
     e1 = get_eta(eta1 if eta1 is not None else eta, "eta1")
     e2 = get_eta(eta2 if eta2 is not None else eta, "eta2")
     e3 = get_eta(eta3 if eta3 is not None else eta, "eta3")

@@ -58,3 +58,10 @@ def test_bench_table_and_bad_input(capsys):
     assert "10 ms" in capsys.readouterr().err
     assert main(["bench", "--robots", "4", "--refine", "0"]) == 2
     assert "refine must be an integer in [1, 1024]" in capsys.readouterr().err
+
+
+def test_bench_seed_and_threads_checked_first(capsys):
+    assert main(["bench", "--robots", "4", "--seed", "-1"]) == 2
+    assert "seed must be an integer >= 0" in capsys.readouterr().err
+    assert main(["bench", "--robots", "4", "--threads", "999"]) == 2
+    assert "threads must be an integer in [1, " in capsys.readouterr().err

@@ -106,3 +106,30 @@ def test_kt_conservativeness_reports_factor(claim_result):
     assert all(v == 0 for v in d["violations"][: i + 1])
     if d["first_violating_factor"] is not None:
         assert d["violations"][i + 1] > 0 and d["first_violating_factor"] == d["factors"][i + 1]
+
+
+def test_mc_checks_turn_on_their_evidence(monkeypatch):
+    """A campaign too short to converge gives inconclusive (never refuted) for (d); the printed law's
+    violations give refuted for (a) only when they replay through omniproof.control."""
+    from omniproof.claims import montecarlo as cm
+
+    short = mc.run_campaign(6, 3, variant="printed", horizon=0.5)
+    assert short.converged < short.samples
+    monkeypatch.setattr(cm, "campaign", lambda variant: short)
+    out = cm._converge("printed")
+    assert out.verdict == "inconclusive"
+    assert cm._inside("printed").verdict == "verified" and short.violations == 0
+
+
+def test_mc_violation_that_does_not_replay_is_not_refuted(monkeypatch, claim_result):
+    """The printed campaign's load violations refute only because the witness state leaves the octahedron
+    through omniproof.control; with a witness inside, the same campaign gives inconclusive."""
+    from dataclasses import replace
+
+    from omniproof.claims import montecarlo as cm
+
+    assert claim_result("mc-printed-inputs-inside").verdict == "refuted"
+    real = cm.witness
+    monkeypatch.setattr(cm, "witness", lambda case, kind: replace(real(case, kind), load=0.5))
+    out = cm._inside("printed")
+    assert out.verdict == "inconclusive" and "did not replay" in out.evidence

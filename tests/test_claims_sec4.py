@@ -74,3 +74,30 @@ def test_sec4_figure_labels_corrected(claim_result):
     assert r.verdict == "corrected"
     assert r.data == {"caption_numbers": [4, 4], "cited": [3, 4]}
     assert r.corrected.startswith("Fig. 3. Tracking trajectory and tracking errors.")
+
+
+def test_sec4_checks_can_fail(monkeypatch):
+    """Each Sec. 4 check turns on its evidence: failing summaries give a non-verified verdict.
+
+    Convergence over a finite horizon can only be verified or inconclusive; a load or V increase that does
+    not replay (through omniproof.control, or at dt/2) gives inconclusive, not a typed-in refutation.
+    """
+    from dataclasses import replace
+
+    from omniproof.claims import sec4
+    from omniproof.reproduce import run_sec4, summarize
+
+    good = [summarize(run_sec4(eta=e)) for e in ("tanh", "rational", "exp")]
+    monkeypatch.setattr(sec4, "_runs", lambda variant: [replace(good[0], converged=False), *good[1:]])
+    out = sec4.check_sec4_errors_converge()
+    assert out.verdict == "inconclusive" and out.data["not_converged"]["eta"] == "tanh"
+    # a load "violation" at t = 0 where the replayed state is inside: no counterexample, inconclusive
+    fake = replace(good[0], inside=False, max_load=1.5, max_load_time=0.0)
+    monkeypatch.setattr(sec4, "_runs", lambda variant: [fake, *good[1:]])
+    out = sec4.check_sec4_inputs_inside()
+    assert out.verdict == "inconclusive" and "did not replay" in out.evidence
+    # a V increase that vanishes at dt/2 is integration error: inconclusive
+    fake = replace(good[0], lyapunov_nonincreasing=False, lyapunov_max_increase=1e-9)
+    monkeypatch.setattr(sec4, "_runs", lambda variant: [fake, *good[1:]])
+    out = sec4.check_sec4_lyapunov()
+    assert out.verdict == "inconclusive" and "gone at dt/2" in out.evidence

@@ -191,7 +191,7 @@ def test_bad_input_names_the_parameter():
         fastsim.simulate_fast(ref, (0, 0, 0), V=V, d=D, kt=1e-3, T=0.1, eta2="step")
     with pytest.raises(ValueError, match="T/dt must be a positive integer"):
         fastsim.simulate_fast(ref, (0, 0, 0), V=V, d=D, kt=1e-3, T=0.1005)
-    with pytest.raises(ValueError, match="kt must be > 0"):
+    with pytest.raises(ValueError, match="kt must be finite and > 0"):
         fastsim.simulate_fast(ref, (0, 0, 0), V=V, d=D, kt=-1.0, T=0.1)
     with pytest.raises(ValueError, match="record_every must divide"):
         fastsim.simulate_fast(ref, (0, 0, 0), V=V, d=D, kt=1e-3, T=0.1, record_every=7)
@@ -199,3 +199,16 @@ def test_bad_input_names_the_parameter():
         fastsim.simulate_fast(ref, (0, 0, 0), V=V, d=D, kt=1e-3, T=0.1, record_every=1, refine=0)
     with pytest.raises(ValueError, match="kink_tol must be >= 0"):
         fastsim.simulate_fast(ref, (0, 0, 0), V=V, d=D, kt=1e-3, T=0.1, record_every=1, refine=4, kink_tol=-1.0)
+
+
+def test_reference_breaking_eq5_rejected():
+    """As simulation.simulate: the law needs the reference inside the octahedron (eq. 5)."""
+    from omniproof.references import SinusoidReference
+
+    ref = SinusoidReference(
+        np.array([[[1.0]], [[0.0]], [[0.0]]]), np.full((3, 1, 1), 2.1), np.zeros((3, 1, 1)), np.zeros(3)
+    )
+    with pytest.raises(ValueError, match=r"breaks eq\. \(5\) at t = 0: load 1\.05"):
+        fastsim.simulate_fast(ref, (0, 0, 0), V=V, d=D, kt=1e-3, T=0.1)
+    with pytest.raises(ValueError, match="pose0 must be finite"):
+        fastsim.simulate_fast(sec4_reference(), (0, np.nan, 0), V=V, d=D, kt=1e-3, T=0.1)

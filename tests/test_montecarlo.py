@@ -176,3 +176,32 @@ def test_validation_names_parameter():
         mc.run_campaign(3, -1, horizon=T)
     with pytest.raises(ValueError, match="horizon must be a positive integer multiple of dt"):
         mc.run_campaign(3, 0, horizon=1.005)
+
+
+def test_kt_far_above_bound_violates_and_check_reports_it():
+    """k_t = 1e4 x eq. (14) moves B out of the octahedron: check (a) reports a violation (it can fail)."""
+    from dataclasses import replace
+
+    results = [
+        replay(replace(c, kt=1e4 * c.kt, kt_factor=1e4)) for c in (mc.draw_case(7, i, horizon=T) for i in range(6))
+    ]
+    assert any(not r.load_ok for r in results)
+    assert all(r.load_ok == (r.max_load <= 1 + mc.LOAD_TOL) for r in results)
+    assert max(r.max_load_B for r in results) >= 1.0
+
+
+def test_merge_summaries_rejects_non_summaries():
+    with pytest.raises(ValueError, match="parts must contain at least one chunk summary"):
+        mc.merge_summaries([])
+    with pytest.raises(ValueError, match=r"parts\[0\] must be a chunk summary"):
+        mc.merge_summaries([[1, 2]])
+    with pytest.raises(ValueError, match=r"parts\[0\] is not a chunk summary .*missing chunks"):
+        mc.merge_summaries([{"chunk": 0}])
+
+
+def test_cli_merge_bad_file_one_line_exit_2(tmp_path, capsys):
+    path = tmp_path / "part.json"
+    path.write_text("[1, 2]")
+    assert main(["montecarlo", "--merge", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "must be a chunk summary" in err and err.count("\n") == 1

@@ -77,3 +77,32 @@ def test_run_sec4_validation():
         reproduce.run_sec4(eta="x")
     with pytest.raises(ValueError, match="dt must be finite and > 0"):
         reproduce.run_sec4(dt=0.0)
+
+
+def test_summarize_flags_failures():
+    """summarize() can report each check failing: a short horizon does not converge, the printed law of
+    eq. (15) leaves the octahedron and raises V (k_theta < 0 for theta_e < 0)."""
+    import math as m
+
+    import numpy as np
+
+    from omniproof.references import SinusoidReference
+    from omniproof.simulation import simulate
+
+    short = reproduce.summarize(reproduce.run_sec4(T=1.0))
+    assert not short.converged and math.isnan(short.time_to_tol)
+    amp = np.array([0.0, 0.0, 100.0]).reshape(3, 1, 1)  # omega_r ~ -1, v_xr = v_yr = 0
+    ref = SinusoidReference(amp, np.full((3, 1, 1), 0.01), np.array([0, 0, m.pi]).reshape(3, 1, 1), np.zeros(3))
+    th = float(ref.evaluate(0.0).theta_r[0])
+    run = simulate(ref, (-1.0, 0.0, th + 0.5), V=2.0, d=0.7, kt=0.05, variant="printed", dt=1e-2, T=1.0)
+    s = reproduce.summarize(run)
+    assert not s.inside and s.max_load > 1.0
+    assert not s.lyapunov_nonincreasing and s.min_gains[2] < 0
+
+
+def test_reproduce_unwritable_out_exit_2(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    assert main(["reproduce", "--fast", "--out", str(blocker / "sub")]) == 2
+    err = capsys.readouterr().err
+    assert "out_dir must be a directory that can be created" in err and err.count("\n") == 1

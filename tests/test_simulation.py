@@ -180,3 +180,51 @@ def test_reference_breaking_eq5_rejected_before_simulating():
     # without eps the law's own need (load < 1) is checked
     with pytest.raises(ValueError, match=r"breaks eq\. \(5\) at t = 0: load 1\.05"):
         simulate(ref, POSE0, V=2.0, d=0.7, kt=1e-3, dt=0.01, T=1.0)
+
+
+def _spinning_reference() -> SinusoidReference:
+    """x_r = y_r = 0 and omega_r = -cos(0.01 t) ~ -1: v_xr = v_yr = 0, reference load d/V = 0.35."""
+    amp = np.array([0.0, 0.0, 100.0]).reshape(3, 1, 1)
+    phase = np.array([0.0, 0.0, math.pi]).reshape(3, 1, 1)
+    return SinusoidReference(amp, np.full((3, 1, 1), 0.01), phase, np.zeros(3))
+
+
+def test_eq15_printed_leaves_octahedron_and_the_run_reports_it():
+    """Eq. (15) as printed (d[omega_B], no |.|) at V = 2, d = 0.7, omega_r = -1, x_e = 1: load 1.378 > 1.
+
+    The per-step maxima must show the violation (the check can fail); the derived law stays inside.
+    """
+    ref = _spinning_reference()
+    th = float(ref.evaluate(0.0).theta_r[0])
+    kw = dict(V=2.0, d=0.7, kt=0.05, dt=1e-2, T=1.0, record_every=None)
+    printed = simulate(ref, (-1.0, 0.0, th), variant="printed", **kw)
+    e0 = (printed.x_e[0, 0], printed.y_e[0, 0], printed.theta_e[0, 0])
+    assert e0 == pytest.approx((1.0, 0.0, 0.0), abs=1e-12)
+    assert printed.max_load[0] == pytest.approx(1.3781521, abs=1e-6) and printed.max_load_time[0] == 0.0
+    assert printed.max_wheel_speed[0] > 2.0
+    derived = simulate(ref, (-1.0, 0.0, th), variant="derived", **kw)
+    assert derived.max_load[0] <= 1.0
+
+
+def test_eq15_printed_k_theta_negative_raises_lyapunov_and_the_run_reports_it():
+    """Printed k_theta (no division by theta_e) is negative for theta_e < 0: V of eq. (10) increases."""
+    ref = _spinning_reference()
+    th = float(ref.evaluate(0.0).theta_r[0])
+    kw = dict(V=2.0, d=0.7, kt=0.05, dt=1e-2, T=1.0, record_every=None)
+    printed = simulate(ref, (-1.0, 0.0, th + 0.5), variant="printed", **kw)
+    assert printed.theta_e[0, 0] == pytest.approx(-0.5)
+    assert printed.min_k_theta[0] < 0 and printed.max_lyapunov_increase[0] > 1e-3 * printed.lyapunov[0, 0]
+    derived = simulate(ref, (-1.0, 0.0, th + 0.5), variant="derived", **kw)
+    assert derived.min_k_theta[0] > 0 and derived.max_lyapunov_increase[0] < 0
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, []])
+def test_non_finite_or_empty_kt_rejected(bad):
+    with pytest.raises(ValueError, match="kt must"):
+        simulate(sec4_reference(), POSE0, V=2.0, d=0.7, kt=bad, dt=0.01, T=0.1)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -1.0])
+def test_non_finite_horizon_rejected(bad):
+    with pytest.raises(ValueError, match="T must be finite and > 0"):
+        simulate(sec4_reference(), POSE0, V=2.0, d=0.7, kt=1e-3, dt=0.01, T=bad)

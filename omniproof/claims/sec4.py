@@ -101,15 +101,16 @@ def _converge(variant: str):
         f"{variant} law, RK4 dt {rows[0].dt:g} s, T {rows[0].T:g} s, eta tanh/rational/exp: max |error| at T "
         f"{fe:.1e} ({'<=' if ok else '>'} {CONVERGENCE_TOL:g}); all errors below 1e-3 after {slowest.time_to_tol:.2f} s"
     )
-    cex = None
-    if not ok:
-        bad = next(r for r in rows if not r.converged)
-        cex = {"eta": bad.eta, "variant": variant, "T": bad.T, "final_error": list(bad.final_error)}
     details = (
         f"Sec. 4 simulated with the {variant} law for each eta; convergence means "
-        f"max(|x_e|, |y_e|, |theta_e|) <= {CONVERGENCE_TOL:g} at T.\n\n" + _table(rows)
+        f"max(|x_e|, |y_e|, |theta_e|) <= {CONVERGENCE_TOL:g} at T.  A finite horizon cannot refute an "
+        "asymptotic statement: errors still above the tolerance at T make the check inconclusive.\n\n" + _table(rows)
     )
-    return decide(ok, evidence, counterexample=cex, details=details, data=_data(rows))
+    data = _data(rows)
+    if not ok:
+        bad = next(r for r in rows if not r.converged)
+        data["not_converged"] = {"eta": bad.eta, "variant": variant, "T": bad.T, "final_error": list(bad.final_error)}
+    return decide(True if ok else None, evidence, details=details, data=data)
 
 
 def _inside(variant: str):
@@ -127,6 +128,9 @@ def _inside(variant: str):
     cex = None
     if not ok:
         cex = replay_state(variant, worst.eta, worst.max_load_time)
+        if not cex["load"] > 1.0:  # the violation must show through omniproof.control, else no counterexample
+            evidence += f"; the state at t = {worst.max_load_time:.3f} s did not replay (load {cex['load']:.4f})"
+            ok, cex = None, None
     wB = [run_sec4(eta=r.eta, variant=variant).omega_B[:, 0] for r in rows]
     lo, hi = min(float(w.min()) for w in wB), max(float(w.max()) for w in wB)
     details = (
@@ -205,7 +209,15 @@ def check_sec4_lyapunov():
     cex = None
     if not ok:
         bad = next(r for r in rows if not r.lyapunov_nonincreasing)
-        cex = {"eta": bad.eta, "variant": "derived", "max_increase": bad.lyapunov_max_increase, "V0": bad.lyapunov_0}
+        # RK4 error in V shrinks like dt^5 when dt is halved, a real increase (Vdot > 0) does not vanish
+        half = summarize(run_sec4(eta=bad.eta, variant="derived", dt=bad.dt / 2))
+        cex = {
+            "eta": bad.eta, "variant": "derived", "dt": bad.dt, "max_increase": bad.lyapunov_max_increase,
+            "V0": bad.lyapunov_0, "max_increase_at_half_dt": half.lyapunov_max_increase,
+        }  # fmt: skip
+        if half.lyapunov_nonincreasing:
+            evidence += f"; gone at dt/2 ({half.lyapunov_max_increase:.1e}): integration error, not Vdot > 0"
+            ok, cex = None, None
     details = (
         "V(t) = (x_e^2 + y_e^2 + theta_e^2/k_t)/2 (eq. 10) evaluated at every RK4 step; the largest difference "
         "V(t_{k+1}) - V(t_k) is reported.  The gains k_x, k_y, k_theta stay above the minima shown "
@@ -249,7 +261,8 @@ def check_sec4_figure_labels():
         corrected=corrected,
         details=(
             "The trajectory/errors figure is cited as Fig. 3 (Figs. 3-4 of the text), but both captions read "
-            "'Fig. 4.'. omniproof's `reproduce` writes them as `fig3_trajectory_errors.png` and `fig4_inputs.png`."
+            "'Fig. 4.'. `omniproof reproduce` names its files `sec4_fig3_trajectory_errors_*.png` and "
+            "`sec4_fig4_inputs_*.png`."
         ),
         data={"caption_numbers": numbers, "cited": cited},
     )

@@ -121,7 +121,12 @@ def plot_wheel_speeds(result: SimResult, *, robot: int = 0, fig: Figure | None =
 def save_sec4_figures(result: SimResult, out_dir: str | Path, *, robot: int = 0, dpi: int = 110) -> dict[str, str]:
     """Write the four figures as PNG files into ``out_dir``; return their paths by name."""
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(
+            f"out_dir must be a directory that can be created; got {str(out_dir)!r} ({exc.strerror})"
+        ) from None
     tag = f"{result.variant}_{result.eta}"
     makers = {
         "fig3_trajectory_errors": plot_trajectory_errors,
@@ -133,6 +138,9 @@ def save_sec4_figures(result: SimResult, out_dir: str | Path, *, robot: int = 0,
     for name, make in makers.items():
         fig = make(result, robot=robot)
         path = out / f"sec4_{name}_{tag}.png"
-        fig.savefig(path, dpi=dpi)
+        try:
+            fig.savefig(path, dpi=dpi)
+        except OSError as exc:
+            raise ValueError(f"out_dir must be writable; cannot write {str(path)!r} ({exc.strerror})") from None
         paths[name] = str(path)
     return paths
