@@ -79,7 +79,7 @@ class ReferenceCheck:
         if self.ok:
             return f"eq. (5) holds: max load {self.max_load:.6g} <= 1 - eps = {self.bound:.6g} (at {where})"
         return (
-            f"reference breaks eq. (5) at {where}: load {self.max_load:.6g} > 1 - eps = {self.bound:.6g} "
+            f"reference breaks eq. (5) at {where}: load {self.max_load:.6g} > 1 - eps = {self.bound:.12g} "
             f"(by {self.excess:.3g}; {self.n_failing} sample(s) fail)"
         )
 
