@@ -25,7 +25,6 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-import sympy as sp
 import z3
 
 from .smt import ProofResult, chain_status, prove, zabs
@@ -382,13 +381,14 @@ class SincBoundCheck:
 def sinc_bound_check(n: int = 200_001) -> SincBoundCheck:
     """Check ``|sin x / x| <= 1`` symbolically (monotonicity) and on a dense grid."""
     from .controller import sinc
+    from .lyapunov import sinc_bound_certificate
 
-    x = sp.Symbol("x", real=True)
-    even = sp.simplify(sp.sinc(-x) - sp.sinc(x)) == 0
-    at_zero = sp.limit(sp.sin(x) / x, x, 0) == 1
-    h_up, h_lo = x - sp.sin(x), x + sp.sin(x)
-    up = h_up.subs(x, 0) == 0 and sp.solveset(sp.diff(h_up, x) < 0, x, sp.S.Reals) == sp.S.EmptySet
-    lo = h_lo.subs(x, 0) == 0 and sp.solveset(sp.diff(h_lo, x) < 0, x, sp.S.Reals) == sp.S.EmptySet
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
+        raise ValueError(f"n must be an integer >= 2 (allowed range: 2 <= n); got {n!r}")
+    # the symbolic facts are those of Sec. 3.1 (one certificate, omniproof.lyapunov)
+    cert = sinc_bound_certificate()
+    even, at_zero = cert.even, cert.limit_at_0 == 1
+    up, lo = cert.f_derivative_nonnegative, cert.g_derivative_nonnegative
     grid = np.concatenate([np.linspace(-100.0, 100.0, n), np.logspace(-12, 0, 1000), -np.logspace(-12, 0, 1000), [0.0]])
     mx = float(np.max(np.abs(sinc(grid))))
     return SincBoundCheck(
@@ -444,6 +444,8 @@ def sample_load_B(n: int, seed: int, kt_rule: str = "eq13") -> LoadBSample:
 
     if kt_rule not in ("eq13", "eq14"):
         raise ValueError(f"kt_rule must be one of 'eq13', 'eq14'; got {kt_rule!r}")
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise ValueError(f"n must be an integer >= 1 (allowed range: 1 <= n); got {n!r}")
     rng = np.random.default_rng(seed)
     Vw = rng.uniform(0.5, 3.0, n)
     d = rng.uniform(0.2, 1.5, n)

@@ -304,6 +304,8 @@ def compare_eq15(seed: int = 20261214, n_points: int = 2000) -> tuple[TermCompar
     Each comparison is a sympy simplification of the difference and a numeric evaluation at
     ``n_points`` random states (``numpy.random.default_rng(seed)``).
     """
+    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 1:
+        raise ValueError(f"n_points must be an integer >= 1 (allowed range: 1 <= n_points); got {n_points!r}")
     s = eq15_symbols()
     con = derive_construction(s)
     pr = printed_eq15(s)
@@ -343,6 +345,8 @@ def boundary_residuals(seed: int = 7, n_points: int = 2000) -> dict[str, object]
     dict
         ``symbolic`` (name -> simplified residual), ``numeric`` (name -> max residual).
     """
+    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 1:
+        raise ValueError(f"n_points must be an integer >= 1 (allowed range: 1 <= n_points); got {n_points!r}")
     s = eq15_symbols()
     con = derive_construction(s)
     rho = sp.Symbol("rho", nonnegative=True)
@@ -380,6 +384,10 @@ def reading_b_endpoint_load(
     which is off the boundary (load != 1) unless ``A_x = 0``; reading (a) gives load 1 for
     ``omega_B >= 0`` (where ``d[omega_B] = d|omega_B|``).
     """
+    from ._validate import check_finite_array, check_positive
+
+    V, d = check_positive("V", V), check_positive("d", d)
+    A_x, A_y, omega_B = (float(check_finite_array(k, v)) for k, v in (("A_x", A_x), ("A_y", A_y), ("omega_B", omega_B)))
     R = V - abs(A_y) - d * omega_B
     mx_a = -R
     mx_b = A_x - (R - A_x)
@@ -429,10 +437,17 @@ class Eq11Check:
     numeric: dict
 
 
+def _printed_oe(s: Eq15Symbols, eq9: sp.Matrix) -> sp.Matrix:
+    """OE of eq. (11) as printed, ``(v_x, v_y, omega_r)^T`` with v_x, v_y of (9)."""
+    return sp.Matrix([eq9[0], eq9[1], s.omega_r])
+
+
 def eq11_check(seed: int = 11, n_points: int = 500) -> Eq11Check:
     """Build the vectors of eq. (11), add them, and compare with the printed OE, with (9) and with (7)."""
     from .error_model import error_symbols, printed_error_dynamics
 
+    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 1:
+        raise ValueError(f"n_points must be an integer >= 1 (allowed range: 1 <= n_points); got {n_points!r}")
     s = eq15_symbols()
     kx, ky, kth = sp.symbols("k_x k_y k_theta", real=True)
     c = sp.cos(s.theta_e)
@@ -449,7 +464,7 @@ def eq11_check(seed: int = 11, n_points: int = 500) -> Eq11Check:
     for v in vec.values():
         total += v
     eq9 = sp.Matrix([s.v_xr * c + kx * s.x_e, s.v_yr * c + ky * s.y_e, s.omega_r + fb + kth * s.theta_e])
-    printed = sp.Matrix([eq9[0], eq9[1], s.omega_r])
+    printed = _printed_oe(s, eq9)
     es = error_symbols()
     rename = {
         es.x_e: s.x_e,
@@ -486,6 +501,8 @@ def numpy_agreement(variant: str = "derived", *, seed: int = 5, n_points: int = 
     """
     from .controller import control
 
+    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 1:
+        raise ValueError(f"n_points must be an integer >= 1 (allowed range: 1 <= n_points); got {n_points!r}")
     s = eq15_symbols()
     if variant == "derived":
         con = derive_construction(s)
@@ -556,6 +573,7 @@ def construction_points(
     ``A = OA``, ``B = A + AB``, ``M, N, P`` the boundary points, ``C = B + eta_1 BM``, ``D = C + eta_2 CN``,
     ``E = D + eta_3 DP``; inputs validated as in :func:`omniproof.control`.
     """
+    from .constraints import octahedron_load
     from .controller import control
 
     r = control(xe, ye, theta_e, vxr, vyr, wr, V=V, d=d, kt=kt, eta=eta)
@@ -574,5 +592,5 @@ def construction_points(
         "E": (vx, vy, om),
     }
     arr = {k: np.array(v, dtype=float) for k, v in pts.items()}
-    loads = {k: float((abs(p[0]) + abs(p[1]) + d * abs(p[2])) / V) for k, p in arr.items()}
+    loads = {k: float(octahedron_load(p[0], p[1], p[2], V=V, d=d)) for k, p in arr.items()}
     return ConstructionPoints(**arr, loads=loads)

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from ._validate import check_open_interval, check_positive
+from ._validate import check_arrays, check_open_interval, check_positive
 
 __all__ = [
     "lyapunov",
@@ -37,8 +37,16 @@ __all__ = [
 def lyapunov(xe: np.ndarray, ye: np.ndarray, theta_e: np.ndarray, *, kt: float) -> np.ndarray:
     """Lyapunov function of eq. (10): ``V = (x_e^2 + y_e^2 + theta_e^2 / k_t) / 2``."""
     kt = check_positive("kt", kt)
-    xe, ye, te = (np.asarray(a, dtype=float) for a in (xe, ye, theta_e))
+    xe, ye, te = check_arrays(xe=xe, ye=ye, theta_e=theta_e)
     return 0.5 * (xe * xe + ye * ye + te * te / kt)
+
+
+def _positive_root(A: float, B: float, C: float) -> float:
+    """Positive root of ``A k^2 + B k - C = 0`` (``B > 0``, ``C > 0``) without cancellation.
+
+    ``(-B + sqrt(B^2 + 4AC)) / (2A) == 2C / (B + sqrt(B^2 + 4AC))``; the right form also holds for ``A <= 0``.
+    """
+    return 2.0 * C / (B + math.sqrt(B * B + 4.0 * A * C))
 
 
 def validate_kt_params(
@@ -80,8 +88,7 @@ def kt_closed_form(xe0: float, ye0: float, theta_e0: float, *, d: float, eps: fl
     A = (xe0 * xe0 + ye0 * ye0 + 2.0 * alpha) * d
     B = te0 * te0 * d
     C = (mu * eps) ** 2 / (2.0 * d)
-    # (-B + sqrt(B^2 + 4AC)) / (2A) == 2C / (B + sqrt(B^2 + 4AC)), without cancellation.
-    return 2.0 * C / (B + math.sqrt(B * B + 4.0 * A * C))
+    return _positive_root(A, B, C)
 
 
 def kt_from_bound(xe0: float, ye0: float, theta_e0: float, *, d: float, eps: float, alpha: float, mu: float) -> float:
@@ -96,7 +103,7 @@ def kt_from_bound(xe0: float, ye0: float, theta_e0: float, *, d: float, eps: flo
     A = 2.0 * d * d * a - alpha * alpha
     B = 2.0 * d * d * b + 2.0 * alpha * me
     C = me * me
-    return 2.0 * C / (B + math.sqrt(B * B + 4.0 * A * C))
+    return _positive_root(A, B, C)
 
 
 def kt_alpha_inside(xe0: float, ye0: float, theta_e0: float, *, d: float, eps: float, alpha: float, mu: float) -> float:
@@ -111,7 +118,7 @@ def kt_alpha_inside(xe0: float, ye0: float, theta_e0: float, *, d: float, eps: f
     A = 2.0 * d * d * (a + 2.0 * alpha)
     B = 2.0 * d * d * b
     C = me * me
-    return 2.0 * C / (B + math.sqrt(B * B + 4.0 * A * C))
+    return _positive_root(A, B, C)
 
 
 def eq13_residual(

@@ -37,6 +37,7 @@ import sympy as sp
 import z3
 
 from . import gains
+from .identity import numeric_zero
 from .paper import SEC4, sec4_initial_errors
 from .smt import ProofResult, prove
 
@@ -180,7 +181,8 @@ def derive_kt() -> KtDerivation:
     B13 = 2 * d**2 * b + 2 * alpha * me
     C13 = me**2
     quadratic13 = A13 * k**2 + B13 * k - C13
-    quadratic13_ok = sp.simplify(sp.expand(4 * d**2 * k**2 * V0 - (me - alpha * k) ** 2) - quadratic13) == 0
+    q13_diff = sp.expand(4 * d**2 * k**2 * V0 - (me - alpha * k) ** 2) - quadratic13
+    quadratic13_ok = sp.simplify(q13_diff) == 0 and numeric_zero(q13_diff, seed=1301)
     D13 = B13**2 + 4 * A13 * C13
     root13 = 2 * C13 / (B13 + sp.sqrt(D13))
     root_std = (-B13 + sp.sqrt(D13)) / (2 * A13)
@@ -188,12 +190,14 @@ def derive_kt() -> KtDerivation:
     root13_ok = (
         _root_annuls(A13, B13, C13)
         and sp.simplify(sp.expand((root_std - root13) * 2 * A13 * (B13 + sp.sqrt(D13)))) == 0
+        and numeric_zero(quadratic13.subs(k, root13), seed=1302)
     )
     g_at_bound = sp.factor(sp.expand(quadratic13.subs(k, me / alpha)))
     g_expected = 2 * d**2 * me * (a * me + b * alpha) / alpha**2
-    g_at_bound_ok = sp.simplify(g_at_bound - g_expected) == 0
+    g_at_bound_ok = sp.simplify(g_at_bound - g_expected) == 0 and numeric_zero(g_at_bound - g_expected, seed=1303)
     f = 2 * d * sp.sqrt((a * k**2 + b * k) / 2) + alpha * k
-    f_check = sp.simplify(sp.expand(f**2) - sp.expand((k * (2 * d * sp.sqrt(V0) + alpha)) ** 2)) == 0
+    f_diff = sp.expand(f**2) - sp.expand((k * (2 * d * sp.sqrt(V0) + alpha)) ** 2)
+    f_check = sp.simplify(f_diff) == 0 and numeric_zero(f_diff, seed=1304)
     f_derivative = sp.simplify(sp.diff(f, k))
     # Positivity of f' on k > 0 in the four cases a > 0 or a = 0, b > 0 or b = 0 (a, b as fresh symbols).
     ap, bp = sp.symbols("a_p b_p", positive=True)
@@ -206,11 +210,15 @@ def derive_kt() -> KtDerivation:
         2 * (a + 2 * alpha) * d
     )
     quadratic14 = A14 * k**2 + B14 * k - C13
-    quadratic14_ok = sp.simplify(sp.expand(4 * d**2 * k**2 * (V0 + alpha) - C13) - quadratic14) == 0
+    q14_diff = sp.expand(4 * d**2 * k**2 * (V0 + alpha) - C13) - quadratic14
+    quadratic14_ok = sp.simplify(q14_diff) == 0 and numeric_zero(q14_diff, seed=1401)
     # The printed closed form is (-B14 + sqrt(D14)) / (2 A14): same sqrt after pulling out 2d.
     D14 = B14**2 + 4 * A14 * C13
-    same_form = sp.simplify(closed_form - (-B14 + sp.sqrt(D14)) / (2 * A14)) == 0
-    closed_form_solves_alpha_inside = bool(same_form and _root_annuls(A14, B14, C13))
+    cf_diff = closed_form - (-B14 + sp.sqrt(D14)) / (2 * A14)
+    same_form = sp.simplify(cf_diff) == 0 and numeric_zero(cf_diff, seed=1402)
+    closed_form_solves_alpha_inside = bool(
+        same_form and _root_annuls(A14, B14, C13) and numeric_zero(quadratic14.subs(k, closed_form), seed=1403)
+    )
     q13_at_cf = sp.simplify(quadratic13.subs(k, closed_form))
     closed_form_solves_eq13_symbolically = q13_at_cf == 0
     return KtDerivation(
@@ -395,7 +403,9 @@ def alpha_inside_guarantee_proof(timeout_ms: int = 20_000) -> ProofResult:
 
 
 def round_sig(x: float, sig: int) -> float:
-    """``x`` rounded to ``sig`` significant digits."""
+    """``x`` rounded to ``sig`` significant digits (``sig`` an integer >= 1)."""
+    if isinstance(sig, bool) or not isinstance(sig, (int, np.integer)) or sig < 1:
+        raise ValueError(f"sig must be an integer >= 1 (allowed range: 1 <= sig); got {sig!r}")
     if x == 0 or not math.isfinite(x):
         return x
     return float(f"{x:.{sig - 1}e}")
@@ -491,6 +501,8 @@ def sec4_kt() -> Sec4Kt:
 
 def random_kt_points(n: int, seed: int) -> np.ndarray:
     """Seeded random (x_e0, y_e0, theta_e0, d, eps, alpha, mu) rows inside the allowed ranges."""
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise ValueError(f"n must be an integer >= 1 (allowed range: 1 <= n); got {n!r}")
     rng = np.random.default_rng(seed)
     return np.column_stack(
         [

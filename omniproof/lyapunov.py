@@ -27,6 +27,7 @@ import numpy as np
 import sympy as sp
 
 from .error_model import ErrorTrajectory, error_symbols, integrate_errors, printed_error_dynamics
+from .identity import numeric_zero
 
 __all__ = [
     "GainSymbols",
@@ -109,7 +110,8 @@ class VdotDerivation:
 
     @property
     def holds(self) -> bool:
-        return sp.simplify(self.difference) == 0
+        """``simplify(vdot - printed) == 0`` and ``vdot - printed`` is 0 at seeded random points."""
+        return sp.simplify(self.difference) == 0 and numeric_zero(self.vdot - self.printed, seed=1001)
 
 
 @functools.cache
@@ -140,7 +142,13 @@ class VdotTimeVaryingKt:
 
     @property
     def extra_matches(self) -> bool:
-        return sp.simplify(self.extra - self.expected_extra) == 0
+        """``simplify(extra - expected_extra) == 0`` and the difference is 0 at seeded random points."""
+        diff = self.extra - self.expected_extra
+        t = sp.Symbol("t", real=True)
+        kt_f = sp.Function("k_t", positive=True)(t)
+        kt_v, dkt_v = sp.symbols("k_t_value dk_t_value", positive=True)
+        plain = diff.subs(kt_f.diff(t), dkt_v).subs(kt_f, kt_v)
+        return sp.simplify(diff) == 0 and numeric_zero(plain, seed=1002)
 
 
 @functools.cache
@@ -183,7 +191,11 @@ class DecayBound:
 
     @property
     def holds(self) -> bool:
-        return sp.simplify(self.identity_difference) == 0 and self.coefficients_nonnegative
+        """The identity holds (simplification to 0 and at seeded random points) and every coefficient is >= 0."""
+        identity = sp.simplify(self.identity_difference) == 0 and numeric_zero(
+            self.residual - self.sum_of_squares, seed=1003
+        )
+        return bool(identity and self.coefficients_nonnegative)
 
 
 @functools.cache
@@ -285,9 +297,12 @@ def sinc_bound_certificate() -> SincCertificate:
     fp = (x - sp.sin(x)).diff(x)
     gp = (x + sp.sin(x)).diff(x)
     f_ok = sp.simplify(fp - 2 * sp.sin(x / 2) ** 2) == 0 and bool((2 * sp.sin(x / 2) ** 2).is_nonnegative)
+    f_ok = f_ok and numeric_zero(fp - 2 * sp.sin(x / 2) ** 2, seed=1004)
     g_ok = sp.simplify(gp - 2 * sp.cos(x / 2) ** 2) == 0 and bool((2 * sp.cos(x / 2) ** 2).is_nonnegative)
+    g_ok = g_ok and numeric_zero(gp - 2 * sp.cos(x / 2) ** 2, seed=1005)
     f0 = (x - sp.sin(x)).subs(x, 0) == 0 and (x + sp.sin(x)).subs(x, 0) == 0
-    even = sp.simplify((sp.sin(-x) / (-x)) - sp.sin(x) / x) == 0
+    even_diff = (sp.sin(-x) / (-x)) - sp.sin(x) / x
+    even = sp.simplify(even_diff) == 0 and numeric_zero(even_diff, seed=1006)
     return SincCertificate(lim, bool(f_ok and f0), bool(g_ok and f0), bool(even))
 
 
@@ -434,6 +449,9 @@ def check_conditions() -> tuple[ConditionCheck, ...]:
     t = sp.Symbol("t", positive=True)
     kx_cex = sp.exp(-t)
     no_lower_bound = sp.limit(kx_cex, t, sp.oo) == 0 and bool(kx_cex.is_positive)
+    # a positive time-varying gain need not be bounded: k_x = exp(t) > 0 grows without bound
+    kx_growing = sp.exp(t)
+    no_upper_bound = sp.limit(kx_growing, t, sp.oo) == sp.oo and bool(kx_growing.is_positive)
     # eq. (5) on the reference inputs bounds them: |v_xr| <= |v_xr| + |v_yr| + d |omega_r| <= (1 - eps) V
     a, b, c = sp.symbols("a b c", nonnegative=True)
     dd = sp.Symbol("d", positive=True)
@@ -483,7 +501,7 @@ def check_conditions() -> tuple[ConditionCheck, ...]:
             "gains-bounded-with-derivatives",
             False,
             const_rates_zero,
-            False,
+            not no_upper_bound,
             f"Vddot contains dk/dt: {gain_der}; constant gains have dk/dt = 0: {const_rates_zero}; "
             "'positive time-varying' bounds neither k nor dk/dt",
         ),

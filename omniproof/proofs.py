@@ -316,6 +316,7 @@ class Replay:
 
 def replay_witness(w: Witness) -> Replay:
     """Run a witness through the numpy law and test the lemma's conclusion on the numbers."""
+    from .constraints import octahedron_load
     from .controller import control
 
     if w.inputs is None:
@@ -339,7 +340,7 @@ def replay_witness(w: Witness) -> Replay:
     ax, ay, wb = i["v_xr"] * c, i["v_yr"] * c, float(r.omega_B)
     vx, vy, om = float(r.vx), float(r.vy), float(r.omega)
     pts = {"B": (ax, ay, wb), "C": (vx, ay, wb), "D": (vx, vy, wb), "E": (vx, vy, om)}
-    m = {f"load_{k}": (abs(p[0]) + abs(p[1]) + d * abs(p[2])) / V for k, p in pts.items()}
+    m = {f"load_{k}": float(octahedron_load(p[0], p[1], p[2], V=V, d=d)) for k, p in pts.items()}
     m |= {"v_x": vx, "v_y": vy, "omega": om, "k_x": float(r.kx), "k_y": float(r.ky), "k_theta": float(r.k_theta)}
     if w.lemma == "E-chain":
         return Replay(w.lemma, w.variant, dict(i), m, bool(m["load_E"] > 1 + 1e-9 and m["load_B"] < 1))

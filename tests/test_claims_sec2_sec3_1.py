@@ -156,3 +156,150 @@ def test_cli_bad_input_exit_2_one_line(capsys, argv, needle):
     err = capsys.readouterr().err
     assert code == 2
     assert err.count("\n") == 1 and needle in err
+
+
+# --------------------------------------------------------------------------------------------------
+# mutation tests: the same check, fed a deliberately wrong printed form, must notice
+# --------------------------------------------------------------------------------------------------
+
+
+def _run(cid):
+    return registry()[cid].check()
+
+
+def _bad_rotation(th):
+    import sympy as sp
+
+    return sp.Matrix([[sp.cos(th), sp.sin(th), 0], [sp.sin(th), sp.cos(th), 0], [0, 0, 1]])  # a sign dropped
+
+
+@pytest.mark.parametrize("cid", ["eq1", "eq4"])
+def test_mutation_eq1_eq4_wrong_rotation_is_detected(monkeypatch, cid):
+    from omniproof.claims import sec2
+
+    monkeypatch.setattr(sec2, "rotation", _bad_rotation)
+    assert _run(cid).verdict != "verified"
+
+
+def test_mutation_eq2_eq3_wrong_wheel_matrix_is_refuted(monkeypatch):
+    import sympy as sp
+
+    from omniproof.claims import sec2
+    from omniproof.kinematics import wheel_matrix
+
+    monkeypatch.setattr(sec2, "wheel_speed_exprs", lambda vx, vy, w, d: wheel_matrix(2 * d) * sp.Matrix([vx, vy, w]))
+    out = _run("eq2-eq3")
+    assert out.verdict == "refuted" and out.counterexample
+
+
+def test_mutation_eq3_octahedron_wrong_facets_are_detected(monkeypatch):
+    import itertools
+
+    import sympy as sp
+
+    from omniproof.claims import sec2
+
+    def facets(V, d):
+        return [(s, sp.Matrix([s[0] / V, s[1] / V, 2 * s[2] * d / V])) for s in itertools.product((1, -1), repeat=3)]
+
+    monkeypatch.setattr(sec2, "octahedron_facets", facets)
+    assert _run("eq3-octahedron").verdict == "refuted"
+
+
+def test_mutation_eq5_without_absolute_values_the_corrected_form_fails(monkeypatch):
+    from omniproof.claims import sec2
+
+    monkeypatch.setattr(sec2, "zabs", lambda x: x)
+    assert _run("eq5").verdict != "corrected"
+
+
+def test_mutation_sec23_corrected_lists_are_verified(monkeypatch):
+    from omniproof.claims import sec2
+
+    monkeypatch.setattr(sec2, "PRINTED_DESIRED", ("x_r", "y_r", "theta_r", "v_xr", "v_yr", "omega_r"))
+    monkeypatch.setattr(sec2, "PRINTED_ACTUAL", ("x", "y", "theta", "v_x", "v_y", "omega"))
+    assert _run("sec2.3-desired-values").verdict == "verified"
+
+
+def test_mutation_eq6_untransposed_matrix_is_detected(monkeypatch):
+    from omniproof.claims import sec2
+    from omniproof.kinematics import rotation
+
+    monkeypatch.setattr(sec2, "eq6_matrix", rotation)
+    assert _run("eq6").verdict != "verified"
+
+
+def test_mutation_eq7_wrong_printed_sign_is_detected(monkeypatch):
+    from omniproof import error_model
+
+    orig = error_model.printed_error_dynamics
+
+    def wrong(s=None):
+        m = orig(s)
+        s = s or error_model.error_symbols()
+        return m + __import__("sympy").Matrix([2 * s.omega * s.y_e, 0, 0])  # +omega y_e printed as -omega y_e
+
+    monkeypatch.setattr(error_model, "printed_error_dynamics", wrong)
+    assert _run("eq7").verdict != "verified"
+
+
+def test_mutation_eq8_zero_initial_error_would_verify(monkeypatch):
+    from omniproof.claims import sec3_1
+
+    monkeypatch.setattr(sec3_1, "SEC4_POSE0", (0.0, 0.0, math.pi / 4))  # robot starts on the reference
+    assert _run("eq8").verdict == "verified"
+
+
+def test_mutation_sinc_undefined_at_zero_is_detected(monkeypatch):
+    from omniproof.claims import sec3_1
+
+    def sinc0(x):
+        x = np.asarray(x, dtype=float)
+        return np.where(x == 0, 0.0, np.sin(x) / np.where(x == 0, 1.0, x))
+
+    monkeypatch.setattr(sec3_1, "sinc", sinc0)
+    assert _run("sec3.1-sinc").verdict != "verified"
+
+
+def test_mutation_eq10_law_without_the_sinc_term_is_detected(monkeypatch):
+    import sympy as sp
+
+    from omniproof import lyapunov
+    from omniproof.claims import sec3_1
+
+    lyapunov.derive_vdot_time_varying_kt()  # warm the caches the check also reads, before the mutation
+    orig = lyapunov.law_eq9
+    monkeypatch.setattr(lyapunov, "law_eq9", lambda s, g, sinc=None: orig(s, g, sinc=sp.Integer(0)))
+    monkeypatch.setattr(sec3_1, "derive_vdot", lyapunov.derive_vdot.__wrapped__)  # bypass the cache
+    assert _run("eq10").verdict != "verified"
+
+
+def test_mutation_conditions_unstated_kt_is_detected(monkeypatch):
+    import dataclasses
+
+    from omniproof import lyapunov
+    from omniproof.claims import sec3_1
+
+    conds = tuple(
+        dataclasses.replace(c, stated=False, quote="") if c.id == "kt-constant-positive" else c
+        for c in lyapunov.CONDITIONS
+    )
+    monkeypatch.setattr(lyapunov, "CONDITIONS", conds)
+    monkeypatch.setattr(sec3_1, "CONDITIONS", conds)
+    monkeypatch.setattr(sec3_1, "check_conditions", lyapunov.check_conditions.__wrapped__)
+    assert _run("sec3.1-conditions").verdict != "verified"
+
+
+def test_mutation_convergence_wrong_lyapunov_scale_is_detected(monkeypatch):
+    from omniproof.claims import sec3_1
+    from omniproof.gains import lyapunov
+
+    monkeypatch.setattr(sec3_1, "lyapunov", lambda *a, kt: 2.0 * lyapunov(*a, kt=kt))
+    assert _run("sec3.1-convergence").verdict != "verified"
+
+
+def test_mutation_time_varying_with_a_bounded_below_gain_is_not_refuted(monkeypatch):
+    from omniproof.claims import sec3_1
+
+    monkeypatch.setattr(sec3_1, "decaying_gain", lambda t: 1.0)
+    assert _run("sec3.1-convergence-time-varying").verdict != "refuted"

@@ -137,3 +137,99 @@ def test_solver_claims_carry_their_obligations(claim_result):
         obl = claim_result(cid).data["obligations"]
         assert obl and all({"name", "status", "seconds"} <= set(o) for o in obl)
         assert "solver s" in claim_result(cid).details
+
+
+# --------------------------------------------------------------------------------------------------
+# mutation tests: the same checks, fed a deliberately wrong (or the derived) form, must change verdict
+# --------------------------------------------------------------------------------------------------
+
+from omniproof import construction  # noqa: E402
+from omniproof.claims import registry  # noqa: E402
+from omniproof.claims import sec3_2_construction as C  # noqa: E402
+
+
+def _run(cid):
+    return registry()[cid].check()
+
+
+def test_mutation_eq11_OE_printed_as_the_sum_would_verify(monkeypatch):
+    monkeypatch.setattr(construction, "_printed_oe", lambda s, eq9: eq9)
+    assert _run("eq11-OE").verdict == "verified"
+
+
+def test_mutation_eq11_reference_to_a_controller_would_verify(monkeypatch):
+    import sympy as sp
+
+    from omniproof import error_model
+
+    def seven_is_nine(s=None):  # pretend "(7)" were the controller (9)
+        s = s or error_model.error_symbols()
+        kx, ky, kth = sp.symbols("k_x k_y k_theta", real=True)
+        kt = construction.eq15_symbols().k_t
+        c = sp.cos(s.theta_e)
+        fb = kt * (s.v_xr * s.y_e - s.v_yr * s.x_e) * sp.sinc(s.theta_e)
+        return sp.Matrix([s.v_xr * c + kx * s.x_e, s.v_yr * c + ky * s.y_e, s.omega_r + fb + kth * s.theta_e])
+
+    monkeypatch.setattr(error_model, "printed_error_dynamics", seven_is_nine)
+    assert _run("eq11-controller-ref").verdict == "verified"
+
+
+def test_mutation_MNP_wrong_boundary_is_detected(monkeypatch):
+    monkeypatch.setattr(construction, "_abs_load", lambda p, d: abs(p[0]) + abs(p[1]) + 2 * d * abs(p[2]))
+    assert _run("sec3.2-MNP").verdict != "verified"
+
+
+@pytest.mark.parametrize("cid", ["eq15-vx", "eq15-omega", "eq15-ky"])
+def test_mutation_eq15_printed_equal_to_the_derivation_would_verify(monkeypatch, cid):
+    def printed_is_derived(s=None):
+        s = s or construction.eq15_symbols()
+        con = construction.derive_construction(s)
+        return construction.PrintedEq15(con.vx, con.vy, con.omega, con.kx, con.ky, con.k_theta, con.vx)
+
+    monkeypatch.setattr(construction, "printed_eq15", printed_is_derived)
+    monkeypatch.setattr(C, "_comparisons", C._comparisons.__wrapped__)
+    assert _run(cid).verdict == "verified"
+
+
+def test_mutation_eq15_ktheta_with_the_derived_lemmas_would_verify(monkeypatch):
+    real = C._lemmas
+    monkeypatch.setattr(C, "_lemmas", lambda variant: real("derived"))
+    monkeypatch.setattr(C, "_replayed", lambda name, variant="printed", **kw: (C.witness(name, "derived"), None))
+    assert _run("eq15-ktheta").verdict == "verified"
+
+
+def test_mutation_eq15_inside_with_the_printed_law_is_not_verified(monkeypatch):
+    real, real_w = C._lemmas, C.witness_chain
+    monkeypatch.setattr(C, "_lemmas", lambda variant: real("printed"))
+    monkeypatch.setattr(C, "witness_chain", lambda variant: real_w("printed"))
+    assert _run("eq15-inside").verdict != "verified"
+
+
+def test_mutation_eq15_inside_sampling_with_the_printed_law_is_not_verified(monkeypatch):
+    from omniproof import eq15_sampling
+
+    real = eq15_sampling._control_arrays
+    monkeypatch.setattr(
+        eq15_sampling, "_control_arrays", lambda a, V, d, kt, etas, variant: real(a, V, d, kt, etas, "printed")
+    )
+    assert _run("eq15-inside-sampling").verdict != "verified"
+
+
+def test_mutation_eq15_printed_inside_with_the_derived_law_would_verify(monkeypatch):
+    real_w = C.witness_chain
+    monkeypatch.setattr(C, "witness_chain", lambda variant: real_w("derived"))
+    assert _run("eq15-printed-inside").verdict == "verified"
+
+
+def test_mutation_gains_positive_with_a_strict_eta_is_not_refuted(monkeypatch):
+    real = C._replayed
+    monkeypatch.setattr(C, "_replayed", lambda name, variant="printed", **kw: real(name, variant, eta="tanh"))
+    out = _run("sec3.2-gains-positive")
+    assert out.verdict not in ("refuted", "corrected") and out.counterexample is None
+
+
+def test_mutation_eta_properties_with_a_strict_eta_are_not_refuted(monkeypatch):
+    from omniproof.eta import get_eta
+
+    monkeypatch.setattr(C, "eta_step", get_eta("tanh"))
+    assert _run("sec3.2-eta-properties").verdict not in ("refuted", "corrected")

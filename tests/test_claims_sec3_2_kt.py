@@ -8,6 +8,7 @@ import pytest
 
 from omniproof import gains
 from omniproof.claims import registry
+from omniproof.smt import zabs
 
 EXPECTED = {
     "eq12": "verified",
@@ -100,3 +101,70 @@ def test_eq13_B_inside_sampling(claim_result):
 
 def test_eq12_printed_eq5_does_not_imply(claim_result):
     assert claim_result("eq12").data["printed_eq5_status"] == "counterexample"
+
+
+# --------------------------------------------------------------------------------------------------
+# mutation tests: the same checks, fed a wrong formula or a step with an assumption dropped, must notice
+# --------------------------------------------------------------------------------------------------
+
+import dataclasses  # noqa: E402
+
+from omniproof import chain, kt_bound  # noqa: E402
+from omniproof.smt import chain_status  # noqa: E402
+
+#: per step of the chain, an assumption it really needs (dropping it gives a z3 counterexample)
+_NEEDED = {1: "kt", 2: "sinc", 3: "kt", 4: "Vdecr", 5: "eq13", 6: "mu"}
+
+
+def _mutated_chain(n: int):
+    """The real chain proof with step n's first lemma re-proved without assumption _NEEDED[n]."""
+    P = chain.prove_chain()
+    T = chain.chain_terms(chain._LEMMA_VARS)
+    concl = (T[n - 1] <= T[n]) if n <= 4 else (T[4] < T[5] if n == 5 else T[5] < 1)
+    keys = tuple(k for k in chain.STEP_ASSUMPTIONS[n] if k != _NEEDED[n])
+    bad = chain._lemma(f"chain-{n}-without-{_NEEDED[n]}", keys, concl, "mutated", 10_000)
+    step = P.steps[n - 1]
+    step = dataclasses.replace(step, lemmas=(bad, *step.lemmas[1:]), status=chain_status((bad, *step.lemmas[1:])))
+    steps = tuple(step if s.number == n else s for s in P.steps)
+    lemmas = [r for s in steps for r in s.lemmas] + [P.conclusion]
+    return bad, dataclasses.replace(P, steps=steps, status=chain_status(lemmas))
+
+
+@pytest.mark.parametrize("n", range(1, 7))
+def test_mutation_eq13_chain_step_without_its_assumption_fails(monkeypatch, n):
+    bad, P = _mutated_chain(n)
+    assert bad.status == "counterexample"
+    monkeypatch.setattr(chain, "prove_chain", lambda: P)
+    out = registry()[f"eq13-chain-{n}"].check()
+    assert out.verdict == "refuted" and out.counterexample["lemma"] == bad.name
+    if n == 1:
+        assert registry()["eq13-B-inside"].check().verdict != "verified"
+
+
+def test_mutation_eq12_without_the_cos_bound_fails(monkeypatch):
+    P = chain.prove_chain()
+    v = chain._LEMMA_VARS
+    eq12 = zabs(v.vxr * v.c / v.V) + zabs(v.vyr * v.c / v.V) + zabs(v.wr / (v.V / v.d)) <= 1 - v.eps
+    bad = chain._lemma("chain-2a-eq12", ("pos", "eq5"), eq12, "mutated: |c| <= 1 dropped", 10_000)
+    assert bad.status == "counterexample"
+    step = dataclasses.replace(P.steps[1], lemmas=(bad, *P.steps[1].lemmas[1:]))
+    monkeypatch.setattr(chain, "prove_chain", lambda: dataclasses.replace(P, steps=(P.steps[0], step, *P.steps[2:])))
+    assert registry()["eq12"].check().verdict != "verified"
+
+
+def test_mutation_eq13_implicit_wrong_root_is_detected(monkeypatch):
+    kt_bound.sec4_kt()  # cached with the real formulas before the mutation
+    monkeypatch.setattr(gains, "kt_from_bound", gains.kt_closed_form)
+    assert registry()["eq13-implicit"].check().verdict != "verified"
+
+
+def test_mutation_eq14_wrong_alpha_inside_solver_is_detected(monkeypatch):
+    kt_bound.sec4_kt()
+    monkeypatch.setattr(gains, "kt_alpha_inside", gains.kt_from_bound)
+    assert registry()["eq14"].check().verdict != "corrected"
+
+
+def test_mutation_sec4_kt_other_printed_value_is_detected(monkeypatch):
+    monkeypatch.setattr(kt_bound, "SEC4_PRINTED_KT", "1.6213e-04")
+    monkeypatch.setattr(kt_bound, "sec4_kt", kt_bound.sec4_kt.__wrapped__)
+    assert registry()["sec4-kt"].check().verdict != "verified"

@@ -78,3 +78,18 @@ def test_construction_points_lie_in_the_octahedron_and_M_N_P_on_its_boundary():
         assert p.loads[name] < 1.0
     np.testing.assert_array_equal(p.O, np.zeros(3))
     assert p.C[1] == p.B[1] and p.D[0] == p.C[0] and p.E[:2].tolist() == p.D[:2].tolist()
+
+
+def test_construction_helpers_reject_bad_input():
+    import pytest
+
+    from omniproof import chain, construction
+
+    with pytest.raises(ValueError, match="n_points must be an integer >= 1"):
+        construction.compare_eq15(n_points=0)
+    with pytest.raises(ValueError, match="V must be finite and > 0"):
+        construction.reading_b_endpoint_load(V=0.0)
+    with pytest.raises(ValueError, match="omega_B must be finite"):
+        construction.reading_b_endpoint_load(omega_B=float("inf"))
+    with pytest.raises(ValueError, match="n must be an integer >= 1"):
+        chain.sample_load_B(0, seed=1)

@@ -196,3 +196,31 @@ def test_sec4_kt_both_numbers():
 def test_round_sig():
     assert kt_bound.round_sig(1.6203296e-4, 5) == 1.6203e-4
     assert kt_bound.round_sig(1.5701676e-4, 5) == 1.5702e-4
+
+
+@pytest.mark.parametrize(
+    ("call", "needle"),
+    [
+        (lambda: gains.lyapunov([1.0, float("nan")], 0.0, 0.0, kt=1.0), "xe must be finite"),
+        (lambda: gains.lyapunov([], 0.0, 0.0, kt=1.0), "xe must not be empty"),
+        (lambda: gains.lyapunov(0.0, "a", 0.0, kt=1.0), "ye must be an array of real numbers"),
+        (lambda: __import__("omniproof.kt_bound").kt_bound.round_sig(1.0, 0), "sig must be an integer >= 1"),
+        (lambda: __import__("omniproof.kt_bound").kt_bound.random_kt_points(0, seed=1), "n must be an integer >= 1"),
+    ],
+)
+def test_public_helpers_reject_bad_input(call, needle):
+    with pytest.raises(ValueError, match=needle):
+        call()
+
+
+def test_identity_helper_needs_both_halves():
+    import sympy as sp
+
+    from omniproof.identity import identity_holds, numeric_zero
+
+    x = sp.Symbol("x", real=True)
+    assert identity_holds(sp.sin(x) ** 2 + sp.cos(x) ** 2, sp.Integer(1), seed=3)
+    assert not identity_holds(sp.sin(x) ** 2, sp.Integer(1), seed=3)
+    assert not numeric_zero(sp.sin(x) - x, seed=3)
+    with pytest.raises(ValueError, match="n must be an integer >= 1"):
+        numeric_zero(x, seed=3, n=0)

@@ -559,11 +559,9 @@ def check_gains_positive():
             "k_theta-pos",
         )
     ]
-    printed_holds = (
-        False
-        if (rep is not None and rep.violated)
-        else (None if pos_closed[0].status == "unknown" else pos_closed[0].proved)
-    )
+    # False only when the witness replays through the numpy law (a z3 model alone does not refute)
+    # the general lemma k_y-pos-closed (all closed points) would prove the printed claim
+    printed_holds = False if (rep is not None and rep.violated) else (True if pos_closed[0].proved else None)
     cex = _cex(w, rep) if rep is not None and rep.violated else None
     corr = all(r.proved for r in strict)
     clip = check_eta(eta_clip)
