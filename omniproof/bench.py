@@ -377,6 +377,12 @@ def format_bench(res: BenchResult) -> str:
 
 
 def _cmd(args: argparse.Namespace) -> int:
+    if args.proofs:
+        from .proof_bench import format_proof_bench, run_proof_bench
+
+        pb = run_proof_bench(args.repeat)
+        print(json.dumps(pb.to_dict(), indent=2) if args.json else format_proof_bench(pb))
+        return 0
     res = run_bench(
         robots=args.robots,
         dt=args.dt,
@@ -408,4 +414,6 @@ def add_cli(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--threads", type=int, default=None, help="numba threads for the fast kernel (default: all)")
     p.add_argument("--no-bare", action="store_true", help="skip the bare numpy RK4 run")
     p.add_argument("--json", action="store_true", help="print a JSON object")
+    p.add_argument("--proofs", action="store_true", help="instead: seconds per z3 proof (omniproof.proof_bench)")
+    p.add_argument("--repeat", type=int, default=3, help="with --proofs: runs per obligation (default 3)")
     p.set_defaults(func=_cmd)

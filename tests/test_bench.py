@@ -65,3 +65,25 @@ def test_bench_seed_and_threads_checked_first(capsys):
     assert "seed must be an integer >= 0" in capsys.readouterr().err
     assert main(["bench", "--robots", "4", "--threads", "999"]) == 2
     assert "threads must be an integer in [1, " in capsys.readouterr().err
+
+
+def test_bench_proofs_prints_seconds_per_proof(capsys):
+    """`bench --proofs --json` times every z3 obligation (figures only; no speed is asserted)."""
+    import json
+
+    from omniproof.cli import main
+
+    assert main(["bench", "--proofs", "--repeat", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["obligations"] == len(out["timings"]) >= 40
+    assert out["seconds_per_proof"] > 0
+    assert {t["status"] for t in out["timings"]} <= {"proved", "counterexample"}
+    chain = [t for t in out["timings"] if t["group"].startswith("eq13 chain") and "without" not in t["name"]]
+    assert chain and all(t["status"] == "proved" for t in chain)
+
+
+def test_bench_proofs_rejects_bad_repeat(capsys):
+    from omniproof.cli import main
+
+    assert main(["bench", "--proofs", "--repeat", "0"]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
