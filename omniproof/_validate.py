@@ -17,6 +17,7 @@ __all__ = [
     "check_finite_array",
     "check_choice",
     "check_arrays",
+    "check_int",
 ]
 
 
@@ -76,3 +77,10 @@ def check_arrays(**named: Any) -> list[np.ndarray]:
     except ValueError:
         shapes = ", ".join(f"{k} {v.shape}" for k, v in arrays.items())
         raise ValueError(f"{', '.join(arrays)} must have broadcastable shapes; got {shapes}") from None
+
+
+def check_int(name: str, value: Any, lo: int) -> int:
+    """Return ``value`` as an int if it is an integer (not a bool) with ``value >= lo``, else raise ValueError."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo:
+        raise ValueError(f"{name} must be an integer >= {lo} (allowed range: {lo} <= {name}); got {value!r}")
+    return int(value)

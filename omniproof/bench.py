@@ -33,7 +33,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ._validate import check_positive
+from ._validate import check_int, check_positive
 from .paper import SEC4
 
 __all__ = ["BenchResult", "MethodFigures", "add_cli", "format_bench", "run_bench"]
@@ -259,8 +259,7 @@ def run_bench(
     if isinstance(subset, bool) or int(subset) != subset or not 1 <= subset <= 16:
         raise ValueError(f"subset must be an integer in [1, 16]; got {subset!r}")
     subset = min(int(subset), robots)
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be an integer >= 0; got {seed!r}")
+    seed = check_int("seed", seed, 0)
     n_threads = fastsim.nb.config.NUMBA_NUM_THREADS
     if threads is not None and (
         isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or not 1 <= threads <= n_threads

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 import z3
 
+from ._validate import check_int
 from .smt import ProofResult, chain_status, prove, zabs
 
 __all__ = [
@@ -383,8 +384,7 @@ def sinc_bound_check(n: int = 200_001) -> SincBoundCheck:
     from .controller import sinc
     from .lyapunov import sinc_bound_certificate
 
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
-        raise ValueError(f"n must be an integer >= 2 (allowed range: 2 <= n); got {n!r}")
+    n = check_int("n", n, 2)
     # the symbolic facts are those of Sec. 3.1 (one certificate, omniproof.lyapunov)
     cert = sinc_bound_certificate()
     even, at_zero = cert.even, cert.limit_at_0 == 1
@@ -444,8 +444,7 @@ def sample_load_B(n: int, seed: int, kt_rule: str = "eq13") -> LoadBSample:
 
     if kt_rule not in ("eq13", "eq14"):
         raise ValueError(f"kt_rule must be one of 'eq13', 'eq14'; got {kt_rule!r}")
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n must be an integer >= 1 (allowed range: 1 <= n); got {n!r}")
+    n = check_int("n", n, 1)
     rng = np.random.default_rng(seed)
     Vw = rng.uniform(0.5, 3.0, n)
     d = rng.uniform(0.2, 1.5, n)

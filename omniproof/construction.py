@@ -33,6 +33,8 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
+from ._validate import check_int
+
 __all__ = [
     "Eq15Symbols",
     "Construction",
@@ -304,8 +306,7 @@ def compare_eq15(seed: int = 20261214, n_points: int = 2000) -> tuple[TermCompar
     Each comparison is a sympy simplification of the difference and a numeric evaluation at
     ``n_points`` random states (``numpy.random.default_rng(seed)``).
     """
-    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 1:
-        raise ValueError(f"n_points must be an integer >= 1 (allowed range: 1 <= n_points); got {n_points!r}")
+    n_points = check_int("n_points", n_points, 1)
     s = eq15_symbols()
     con = derive_construction(s)
     pr = printed_eq15(s)
@@ -345,8 +346,7 @@ def boundary_residuals(seed: int = 7, n_points: int = 2000) -> dict[str, object]
     dict
         ``symbolic`` (name -> simplified residual), ``numeric`` (name -> max residual).
     """
-    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 1:
-        raise ValueError(f"n_points must be an integer >= 1 (allowed range: 1 <= n_points); got {n_points!r}")
+    n_points = check_int("n_points", n_points, 1)
     s = eq15_symbols()
     con = derive_construction(s)
     rho = sp.Symbol("rho", nonnegative=True)
@@ -446,8 +446,7 @@ def eq11_check(seed: int = 11, n_points: int = 500) -> Eq11Check:
     """Build the vectors of eq. (11), add them, and compare with the printed OE, with (9) and with (7)."""
     from .error_model import error_symbols, printed_error_dynamics
 
-    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 1:
-        raise ValueError(f"n_points must be an integer >= 1 (allowed range: 1 <= n_points); got {n_points!r}")
+    n_points = check_int("n_points", n_points, 1)
     s = eq15_symbols()
     kx, ky, kth = sp.symbols("k_x k_y k_theta", real=True)
     c = sp.cos(s.theta_e)
@@ -501,8 +500,7 @@ def numpy_agreement(variant: str = "derived", *, seed: int = 5, n_points: int = 
     """
     from .controller import control
 
-    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 1:
-        raise ValueError(f"n_points must be an integer >= 1 (allowed range: 1 <= n_points); got {n_points!r}")
+    n_points = check_int("n_points", n_points, 1)
     s = eq15_symbols()
     if variant == "derived":
         con = derive_construction(s)

@@ -13,6 +13,8 @@ from collections.abc import Sequence
 import numpy as np
 import sympy as sp
 
+from ._validate import check_int
+
 __all__ = ["numeric_zero", "identity_holds"]
 
 
@@ -49,8 +51,7 @@ def numeric_zero(
     ValueError
         For ``n < 1`` or ``tol <= 0`` (naming the parameter, value and allowed range).
     """
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n must be an integer >= 1 (allowed range: 1 <= n); got {n!r}")
+    n = check_int("n", n, 1)
     if not (isinstance(tol, (int, float)) and np.isfinite(tol) and tol > 0):
         raise ValueError(f"tol must be finite and > 0 (allowed range: 0 < tol < inf); got {tol!r}")
     rng = np.random.default_rng(seed)

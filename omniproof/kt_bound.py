@@ -37,6 +37,7 @@ import sympy as sp
 import z3
 
 from . import gains
+from ._validate import check_int
 from .identity import numeric_zero
 from .paper import SEC4, sec4_initial_errors
 from .smt import ProofResult, prove
@@ -404,8 +405,7 @@ def alpha_inside_guarantee_proof(timeout_ms: int = 20_000) -> ProofResult:
 
 def round_sig(x: float, sig: int) -> float:
     """``x`` rounded to ``sig`` significant digits (``sig`` an integer >= 1)."""
-    if isinstance(sig, bool) or not isinstance(sig, (int, np.integer)) or sig < 1:
-        raise ValueError(f"sig must be an integer >= 1 (allowed range: 1 <= sig); got {sig!r}")
+    sig = check_int("sig", sig, 1)
     if x == 0 or not math.isfinite(x):
         return x
     return float(f"{x:.{sig - 1}e}")
@@ -501,8 +501,7 @@ def sec4_kt() -> Sec4Kt:
 
 def random_kt_points(n: int, seed: int) -> np.ndarray:
     """Seeded random (x_e0, y_e0, theta_e0, d, eps, alpha, mu) rows inside the allowed ranges."""
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n must be an integer >= 1 (allowed range: 1 <= n); got {n!r}")
+    n = check_int("n", n, 1)
     rng = np.random.default_rng(seed)
     return np.column_stack(
         [

@@ -51,7 +51,7 @@ from typing import Any
 import numpy as np
 
 from . import config
-from ._validate import check_choice, check_positive
+from ._validate import check_choice, check_int, check_positive
 from .controller import VARIANTS
 from .gains import kt_closed_form, kt_from_bound
 from .progress import progress
@@ -127,10 +127,7 @@ def default_horizon() -> float:
     return config.pick(60.0, 30.0)
 
 
-def _check_int(name: str, value: Any, lo: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo:
-        raise ValueError(f"{name} must be an integer >= {lo}; got {value!r}")
-    return int(value)
+_check_int = check_int  # the shared validator; replay, kt_probe and montecarlo_cli import it from here
 
 
 def _check_dt_horizon(dt: Any, horizon: Any) -> tuple[float, float]:

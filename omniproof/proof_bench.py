@@ -13,6 +13,7 @@ import statistics
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from ._validate import check_int
 from .smt import ProofResult
 
 __all__ = ["ProofTiming", "ProofBench", "GROUPS", "run_proof_bench", "format_proof_bench"]
@@ -83,8 +84,7 @@ class ProofBench:
 
 def run_proof_bench(repeat: int = 3) -> ProofBench:
     """Run every obligation ``repeat`` times (fresh solver each time) and return the timings."""
-    if not isinstance(repeat, int) or isinstance(repeat, bool) or repeat < 1:
-        raise ValueError(f"repeat must be an integer >= 1; got {repeat!r}")
+    repeat = check_int("repeat", repeat, 1)
     timings = []
     for group, make in GROUPS.items():
         runs = [make() for _ in range(repeat)]

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validate import check_finite_array, check_positive
+from ._validate import check_finite_array, check_int, check_positive
 from .constraints import ReferenceCheck, check_reference, require_reference
 
 __all__ = [
@@ -250,10 +250,8 @@ def random_reference(
     """
     if not isinstance(rng, np.random.Generator):
         raise ValueError(f"rng must be a numpy.random.Generator (numpy.random.default_rng(seed)); got {rng!r}")
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n must be an integer >= 1; got {n!r}")
-    if isinstance(n_terms, bool) or not isinstance(n_terms, (int, np.integer)) or n_terms < 1:
-        raise ValueError(f"n_terms must be an integer >= 1; got {n_terms!r}")
+    n = check_int("n", n, 1)
+    n_terms = check_int("n_terms", n_terms, 1)
     V = per_robot("V", V, n)
     d = per_robot("d", d, n)
     eps = per_robot("eps", eps, n, lo=0.0, hi=1.0)
@@ -364,8 +362,7 @@ class ReferenceStepper:
 
     def __init__(self, reference: SinusoidReference, h: float, *, reseed_every: int = 256) -> None:
         self.h = check_positive("h", h)
-        if isinstance(reseed_every, bool) or not isinstance(reseed_every, (int, np.integer)) or reseed_every < 1:
-            raise ValueError(f"reseed_every must be an integer >= 1; got {reseed_every!r}")
+        reseed_every = check_int("reseed_every", reseed_every, 1)
         self.reseed_every = int(reseed_every)
         # Layout (K, 3, N): sums over terms become K - 1 contiguous vector additions.
         self._a = np.ascontiguousarray(np.moveaxis(reference.amplitude, 2, 0))

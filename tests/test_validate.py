@@ -70,3 +70,12 @@ def test_check_choice():
     assert check_choice("variant", "printed", ("derived", "printed")) == "printed"
     with pytest.raises(ValueError, match=r"variant must be one of 'derived', 'printed'; got 'x'"):
         check_choice("variant", "x", ("derived", "printed"))
+
+
+def test_check_int_names_parameter_value_and_range():
+    from omniproof._validate import check_int
+
+    assert check_int("n", 3, 1) == 3
+    for bad in (0, -1, 1.5, True, "2", None):
+        with pytest.raises(ValueError, match=r"n must be an integer >= 1 \(allowed range: 1 <= n\); got"):
+            check_int("n", bad, 1)
