@@ -15,7 +15,16 @@ from fractions import Fraction
 
 import z3
 
-__all__ = ["ProofResult", "prove", "zabs", "zsign", "chain_status", "to_fraction", "DEFAULT_TIMEOUT_MS"]
+__all__ = [
+    "ProofResult",
+    "prove",
+    "obligations_markdown",
+    "zabs",
+    "zsign",
+    "chain_status",
+    "to_fraction",
+    "DEFAULT_TIMEOUT_MS",
+]
 
 DEFAULT_TIMEOUT_MS = 20_000
 
@@ -132,3 +141,12 @@ def chain_status(results: Iterable[ProofResult]) -> str:
     if any(r.status == "counterexample" for r in results):
         return "counterexample"
     return "unknown"
+
+
+def obligations_markdown(results: Iterable[ProofResult]) -> str:
+    """Markdown table of obligations: name, statement, status, solver seconds (``|`` escaped in statements)."""
+    rows = ["| obligation | statement | status | solver s |", "|---|---|---|---|"]
+    for r in results:
+        stmt = r.statement.replace("|", "\\|")  # absolute values would split the Markdown table cell
+        rows.append(f"| `{r.name}` | {stmt} | {r.status} | {r.seconds:.4f} |")
+    return "\n".join(rows)

@@ -26,7 +26,7 @@ from ..controller import control, control_eq9
 from ..eq15_sampling import LOAD_TOL, inside_sampling
 from ..eta import check_eta, eta_clip, eta_step
 from ..proofs import all_lemmas, chain_inside, replay_witness, witness, witness_chain
-from ..smt import ProofResult
+from ..smt import ProofResult, obligations_markdown
 from . import claim, decide
 
 __all__: list[str] = []
@@ -51,13 +51,6 @@ def _agreement(variant: str) -> dict[str, float]:
 
 def _fmt(x: float) -> str:
     return f"{x:.6g}"
-
-
-def _obligations_md(results) -> str:
-    rows = ["| obligation | statement | status | solver s |", "|---|---|---|---|"]
-    for r in results:
-        rows.append(f"| `{r.name}` | {r.statement} | {r.status} | {r.seconds:.3f} |")
-    return "\n".join(rows)
 
 
 def _obl_data(results) -> list[dict]:
@@ -340,7 +333,7 @@ def _gain_claim(term: str, witness_name: str, lemma_prefix: str):
         dl[f"{lemma_prefix}-nonneg"],
         dl[f"{lemma_prefix}-pos"],
     ]
-    md += "\n\nSign of the gain (z3):\n\n" + _obligations_md(obl)
+    md += "\n\nSign of the gain (z3):\n\n" + obligations_markdown(obl)
     data["obligations"] = _obl_data(obl)
     derived_ok = all(r.proved for r in obl[2:])
     return c, impl_ok and derived_ok, cex, md, data, obl
@@ -404,7 +397,10 @@ def check_eq15_ktheta():
     c = _comparisons()["k_theta"]
     cex = _cex(w, rep) if replay_ok else None
     md = (
-        _obligations_md(obl) + "\n\n" + _term_md(c) + "\n\nThe printed k_theta is DP_omega scaled by eta_3, without "
+        obligations_markdown(obl)
+        + "\n\n"
+        + _term_md(c)
+        + "\n\nThe printed k_theta is DP_omega scaled by eta_3, without "
         "the division by theta_e that k_x (/x_e) and k_y (/y_e) have; with it, omega = omega_B + k_theta theta_e "
         "is the third line of (15) (DE = k_theta theta_e, eq. 11)."
     )
@@ -452,7 +448,7 @@ def check_eq15_inside():
         holds,
         f"chain B strictly inside => C, D, E in eq. (3): {ch.status}; strictly inside if every eta < 1: "
         f"{ch.strict_status}; 7 obligations, {total:.3f} s z3 in all",
-        details=_obligations_md(obl) + "\n\nEach lemma quantifies over every point Q of the octahedron, so they "
+        details=obligations_markdown(obl) + "\n\nEach lemma quantifies over every point Q of the octahedron, so they "
         "chain: B strictly inside (eq. 13) => C closed => D closed => E closed. The last row is a monolithic "
         "cross-check on the chain with v_xr = v_yr = 0.",
         data={"obligations": _obl_data(obl), "chain": ch.status, "strict_chain": ch.strict_status},
@@ -522,7 +518,7 @@ def check_eq15_printed_inside():
         f"printed chain: {ch.status}; witness (z3 {w.result.seconds:.3f} s) replayed: load of E "
         f"{_fmt(cex['load_E']) if cex else 'n/a'} > 1 with B load {_fmt(cex['load_B']) if cex else 'n/a'}",
         counterexample=cex,
-        details=_obligations_md(obl)
+        details=obligations_markdown(obl)
         + f"\n\nCounterexample replayed through `omniproof.control(variant='printed')`: {cex}",
         data={"obligations": _obl_data(obl), "chain": ch.status},
     )
@@ -575,7 +571,7 @@ def check_gains_positive():
         corrected="k_x, k_y, k_theta >= 0 always, and > 0 whenever their error is nonzero, if 0 < eta(x) < 1 for "
         "0 < x < inf (then B, C, D are strictly inside and each step has a positive length)",
         counterexample=cex,
-        details=_obligations_md(pos_closed + strict)
+        details=obligations_markdown(pos_closed + strict)
         + f"\n\nCounterexample (z3 witness {w.result.seconds:.3f} s on the chain, eta = min(x,1), replayed): {cex}. "
         "The printed k_theta is also negative for theta_e < 0 (claim eq15-ktheta).",
         data={
@@ -651,7 +647,7 @@ def check_eta_properties():
             f"(sampled at {n} states, seed 32: {n_nonzero} with a nonzero gain, max |Vdot| "
             f"{float(np.max(np.abs(vdot))):.3g}). From x_e = y_e = 0.3, theta_e = 0, V stays V(0) = {V0:.3g}: the set "
             "V <= V(0) lies in the box (|x_e|, |y_e| <= sqrt(2 V(0)) < 1, |theta_e| <= sqrt(2 V(0) k_t) < 1), so the "
-            "gains stay 0 and (8) fails.\n\n" + _obligations_md(strict)
+            "gains stay 0 and (8) fails.\n\n" + obligations_markdown(strict)
         ),
         data={"n": n, "n_nonzero_gain": n_nonzero, "V0": V0, "obligations": _obl_data(strict)},
     )

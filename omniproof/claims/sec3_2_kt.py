@@ -11,7 +11,7 @@ import z3
 
 from .. import chain, gains, kt_bound
 from ..config import pick
-from ..smt import ProofResult, chain_status, prove, zabs
+from ..smt import ProofResult, chain_status, obligations_markdown, prove, zabs
 from . import Outcome, claim, decide
 
 __all__: list[str] = []
@@ -22,14 +22,6 @@ _SEC = "3.2"
 def _truth(status: str) -> bool | None:
     """proved -> True, counterexample -> False, unknown -> None."""
     return {"proved": True, "counterexample": False}.get(status)
-
-
-def _obligation_lines(results: list[ProofResult]) -> str:
-    rows = ["| obligation | statement | status | solver s |", "|---|---|---|---|"]
-    for r in results:
-        stmt = r.statement.replace("|", "\\|")  # absolute values would split the Markdown table cell
-        rows.append(f"| `{r.name}` | {stmt} | {r.status} | {r.seconds:.4f} |")
-    return "\n".join(rows)
 
 
 def _times(results: list[ProofResult]) -> dict[str, float]:
@@ -67,7 +59,7 @@ def _check_eq12() -> Outcome:
     )
     details = (
         "z3, exact rationals, cos(theta_e) as a variable c in [-1, 1]:\n\n"
-        + _obligation_lines([lemma, as_printed])
+        + obligations_markdown([lemma, as_printed])
         + "\n\nWith (5) on the reference inputs, (12) follows since |v c| <= |v|; since 1 - eps < 1, OA is strictly "
         "inside the octahedron. With (5) read literally (robot symbols) the reference inputs are unconstrained: "
         f"model {as_printed.model}."
@@ -135,7 +127,7 @@ def _check_eq13_implicit() -> Outcome:
         f"(sympy, four cases of a, b = 0: {der.f_derivative_positive}).\n\n"
         "z3 lemmas (monotonicity => at most one root; squaring is an equivalence on (0, mu eps/alpha]; the explicit "
         "root lies there => exactly one root):\n\n"
-        + _obligation_lines(proofs)
+        + obligations_markdown(proofs)
         + f"\n\nNumeric: kt_from_bound at {num['n']} seeded points (seed {num['seed']}): max relative residual of (13) "
         f"{num['max_rel_residual']:.2e}; k_t/(mu eps/alpha) in "
         f"[{num['min_k_over_bound']:.4f}, {num['max_k_over_bound']:.4f}].\n"
@@ -224,7 +216,7 @@ def _step_check(n: int):
                 f"z3 {P.step5_eq14.status}."
             )
         data["solver_seconds"] = _times(lemmas + extra)
-        details = f"Printed: `{step.printed}`\n\n{notes}\n\n" + _obligation_lines(lemmas + extra)
+        details = f"Printed: `{step.printed}`\n\n{notes}\n\n" + obligations_markdown(lemmas + extra)
         return decide(
             holds,
             f"z3 {step.status} ({step.seconds:.3f} s, {len(lemmas)} lemma{'s' if len(lemmas) > 1 else ''}): "
@@ -274,7 +266,7 @@ def _check_B_inside() -> Outcome:
         "load of B = OA + AB is < 1 (in fact <= 1 - eps + mu eps): B is strictly inside the octahedron. "
         f"Step 5 also holds with k_t from the closed form (z3 {P.step5_eq14.status}), "
         "so B is inside for either k_t.\n\n"
-        + _obligation_lines(all_lemmas)
+        + obligations_markdown(all_lemmas)
         + "\n\nSampling cross-check through the numpy controller (evidence, not proof): "
         + "; ".join(
             f"k_t by {s.kt_rule}: {s.n} states (seed {s.seed}), max load of B {s.max_load_B:.4f}, "
@@ -370,7 +362,8 @@ def _check_eq14() -> Outcome:
         f"root of (13) {s4.eq13_root:.6e}.\n"
         f"* {num['n']} seeded points (seed {num['seed']}): kt_closed_form vs kt_alpha_inside max rel. diff "
         f"{num['max_rel_diff_alpha_inside']:.1e}; alpha-inside residual {num['max_rel_residual_alpha_inside']:.1e}; "
-        f"smallest relative residual of (13) {num['min_rel_residual_eq13']:.3e}.\n\n" + _obligation_lines([guarantee])
+        f"smallest relative residual of (13) {num['min_rel_residual_eq13']:.3e}.\n\n"
+        + obligations_markdown([guarantee])
     )
     return decide(
         printed_holds,
