@@ -39,7 +39,11 @@ _SEED = 20240602
 
 
 def sec4_initial_errors():
-    """Eq. (6) at t = 0 for the Sec. 4 reference and initial pose: (x_e(0), y_e(0), theta_e(0)) = (0.5, -0.2, pi/4)."""
+    """Eq. (6) at t = 0 for the Sec. 4 reference and initial pose: (x_e(0), y_e(0), theta_e(0)) = (0.5, -0.2, pi/4).
+
+    The numeric route, through :func:`omniproof.error_model.tracking_errors` (claim ``eq8`` replays its
+    counterexample there); the exact values are :func:`omniproof.paper.sec4_initial_errors`.
+    """
     t = sp.Symbol("t", real=True)
     ref0 = [float(e.subs(t, 0)) for e in sec4_reference_sympy(t)]
     return tracking_errors(*SEC4_POSE0, *ref0)
