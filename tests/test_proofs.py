@@ -79,3 +79,12 @@ def test_bad_lemma_names_and_variants_are_rejected():
         lemma("C-closed", "paper")
     with pytest.raises(ValueError, match="eta must be one of 'tanh', 'clip'"):
         witness("C-closed", eta="exp")
+
+
+def test_obligations_markdown_escapes_absolute_values():
+    from omniproof.smt import ProofResult, obligations_markdown
+
+    md = obligations_markdown([ProofResult("lemma", "|v_x| + |v_y| <= V", "proved", 0.00123)])
+    row = md.splitlines()[2]
+    assert row == "| `lemma` | \\|v_x\\| + \\|v_y\\| <= V | proved | 0.0012 |"
+    assert row.replace("\\|", "").count("|") == 5
