@@ -1,32 +1,31 @@
 """omniproof: machine checks of every claim of *Trajectory Tracking Control for Omnidirectional
 Mobile Robots with Input Constraints*.
 
-Helpers carry the paper's names and equation numbers:
+The package is layered; a layer imports only the layers above it in this list (a test pins it):
 
-- :mod:`omniproof.kinematics`  eq. (1), (2), (4): rotation, wheel speeds, octahedron vertices
-- :mod:`omniproof.constraints` eq. (3), (5): octahedron load, reference margin check
-- :mod:`omniproof.error_model` eq. (6), (7): tracking errors and their dynamics
-- :mod:`omniproof.lyapunov`    eq. (10): Lyapunov function and its derivative under (9)
-- :mod:`omniproof.gains`       eq. (13), (14): the k_t bound and its closed form
-- :mod:`omniproof.eta`         Sec. 3.2: admissible eta functions
-- :mod:`omniproof.controller`  eq. (9), (11), (15): the control laws
-- :mod:`omniproof.kt_bound`, :mod:`omniproof.chain`  eq. (13), (14) derived; the Sec. 3.2 chain proved
-- :mod:`omniproof.construction`, :mod:`omniproof.proofs`  eq. (11), (15) derived; z3 lemmas
-- :mod:`omniproof.references`, :mod:`omniproof.simulation`, :mod:`omniproof.casadi_ref`  Sec. 4 runs
-- :mod:`omniproof.montecarlo`, :mod:`omniproof.fastsim`, :mod:`omniproof.bench`  at scale, fast
-- :mod:`omniproof.paper`       the Sec. 4 set-up; :mod:`omniproof.claims` the registry ``verify`` runs
+- :mod:`omniproof.util`        validation, the fast-mode switch, progress bars
+- :mod:`omniproof.model`       eq. (1)-(15) as numeric and symbolic functions: kinematics, octahedron,
+  error model, k_t, eta, the control laws, reference trajectories, the Sec. 4 set-up
+- :mod:`omniproof.symbolic`    sympy derivations of eq. (7), (10), (13), (14), (15)
+- :mod:`omniproof.proofs`      z3 obligations: eq. (2)-(3), the chain after (13), the construction (15)
+- :mod:`omniproof.simulation`  RK4 (numpy and numba), casadi reference, Sec. 4, sampling, Monte Carlo
+- :mod:`omniproof.claims`      the registry: one check per claim, the verdict computed
+- :mod:`omniproof.report`      the Markdown report and the figures
+- :mod:`omniproof.cli`         the ``omniproof`` command
+
+The names below are the public helpers, importable as ``import omniproof as op; op.control(...)``.
 """
 
-from .config import fast_mode, set_fast_mode
-from .constraints import ReferenceCheck, check_reference, octahedron_load, require_reference
-from .controller import ControlResult, control, control_eq9, sinc
-from .error_model import TrackingErrors, error_dynamics, tracking_errors
-from .eta import ETAS, check_eta, get_eta
-from .gains import kt_alpha_inside, kt_closed_form, kt_from_bound, lyapunov
-from .kinematics import body_to_world, octahedron_vertices, rotation, wheel_matrix, wheel_speeds
-from .paper import SEC4
-from .references import SinusoidReference, check_feasible, random_reference, sec4_reference
-from .simulation import SimResult, initial_errors, kt_sec4, simulate
+from .model.constraints import ReferenceCheck, check_reference, octahedron_load, require_reference
+from .model.controller import ControlResult, control, control_eq9, sinc
+from .model.error_model import TrackingErrors, error_dynamics, tracking_errors
+from .model.eta import ETAS, check_eta, get_eta
+from .model.gains import kt_alpha_inside, kt_closed_form, kt_from_bound, lyapunov
+from .model.kinematics import body_to_world, octahedron_vertices, rotation, wheel_matrix, wheel_speeds
+from .model.paper import SEC4
+from .model.references import SinusoidReference, check_feasible, random_reference, sec4_reference
+from .simulation.closed_loop import SimResult, initial_errors, kt_sec4, simulate
+from .util.config import fast_mode, set_fast_mode
 
 __version__ = "0.1.0"
 

@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from omniproof.casadi_ref import accuracy_study, law_function, law_numeric, reference_trajectory
-from omniproof.controller import _control_core
-from omniproof.eta import ETAS
-from omniproof.references import random_reference, sec4_reference
-from omniproof.reproduce import default_dt
-from omniproof.simulation import kt_sec4, simulate
+from omniproof.model.controller import _control_core
+from omniproof.model.eta import ETAS
+from omniproof.model.references import random_reference, sec4_reference
+from omniproof.simulation.casadi_ref import accuracy_study, law_function, law_numeric, reference_trajectory
+from omniproof.simulation.closed_loop import kt_sec4, simulate
+from omniproof.simulation.sec4 import default_dt
 
 SEED = 31
 POSE0 = (-0.5, 0.2, 0.0)

@@ -1,4 +1,4 @@
-"""Tests of omniproof.chain: the chain of inequalities of Sec. 3.2 (after eq. 13), step by step."""
+"""Tests of omniproof.proofs.chain: the chain of inequalities of Sec. 3.2 (after eq. 13), step by step."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 import z3
 
-from omniproof import chain
-from omniproof.controller import sinc
-from omniproof.smt import prove
+from omniproof.model.controller import sinc
+from omniproof.proofs import chain
+from omniproof.proofs.smt import prove
 
 
 @pytest.fixture(scope="module")

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from omniproof import montecarlo as mc
 from omniproof.claims import registry
-from omniproof.controller import control
-from omniproof.replay import replay
+from omniproof.model.controller import control
+from omniproof.simulation import montecarlo as mc
+from omniproof.simulation.replay import replay
 
 EXPECTED = {
     "mc-derived-inputs-inside": "verified",

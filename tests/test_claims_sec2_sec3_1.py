@@ -11,7 +11,7 @@ import pytest
 
 from omniproof.claims import registry
 from omniproof.cli import main
-from omniproof.constraints import octahedron_load
+from omniproof.model.constraints import octahedron_load
 
 SEC2 = ("eq1", "eq2-eq3", "eq3-octahedron", "eq4", "eq5", "sec2.3-desired-values", "eq6")
 SEC3_1 = (
@@ -111,8 +111,8 @@ def test_sec31_time_varying_counterexample(claim_result):
 
 
 def test_sec31_time_varying_replay_through_numpy():
-    from omniproof.controller import control_eq9
-    from omniproof.error_model import integrate_errors
+    from omniproof.model.controller import control_eq9
+    from omniproof.model.error_model import integrate_errors
 
     def law(t, xe, ye, te):
         z = np.zeros_like(xe)
@@ -185,7 +185,7 @@ def test_mutation_eq2_eq3_wrong_wheel_matrix_is_refuted(monkeypatch):
     import sympy as sp
 
     from omniproof.claims import sec2
-    from omniproof.kinematics import wheel_matrix
+    from omniproof.model.kinematics import wheel_matrix
 
     monkeypatch.setattr(sec2, "wheel_speed_exprs", lambda vx, vy, w, d: wheel_matrix(2 * d) * sp.Matrix([vx, vy, w]))
     out = _run("eq2-eq3")
@@ -223,14 +223,14 @@ def test_mutation_sec23_corrected_lists_are_verified(monkeypatch):
 
 def test_mutation_eq6_untransposed_matrix_is_detected(monkeypatch):
     from omniproof.claims import sec2
-    from omniproof.kinematics import rotation
+    from omniproof.model.kinematics import rotation
 
     monkeypatch.setattr(sec2, "eq6_matrix", rotation)
     assert _run("eq6").verdict != "verified"
 
 
 def test_mutation_eq7_wrong_printed_sign_is_detected(monkeypatch):
-    from omniproof import error_model
+    from omniproof.model import error_model
 
     orig = error_model.printed_error_dynamics
 
@@ -264,8 +264,8 @@ def test_mutation_sinc_undefined_at_zero_is_detected(monkeypatch):
 def test_mutation_eq10_law_without_the_sinc_term_is_detected(monkeypatch):
     import sympy as sp
 
-    from omniproof import lyapunov
     from omniproof.claims import sec3_1
+    from omniproof.symbolic import lyapunov
 
     lyapunov.derive_vdot_time_varying_kt()  # warm the caches the check also reads, before the mutation
     orig = lyapunov.law_eq9
@@ -277,8 +277,8 @@ def test_mutation_eq10_law_without_the_sinc_term_is_detected(monkeypatch):
 def test_mutation_conditions_unstated_kt_is_detected(monkeypatch):
     import dataclasses
 
-    from omniproof import lyapunov
     from omniproof.claims import sec3_1
+    from omniproof.symbolic import lyapunov
 
     conds = tuple(
         dataclasses.replace(c, stated=False, quote="") if c.id == "kt-constant-positive" else c
@@ -292,7 +292,7 @@ def test_mutation_conditions_unstated_kt_is_detected(monkeypatch):
 
 def test_mutation_convergence_wrong_lyapunov_scale_is_detected(monkeypatch):
     from omniproof.claims import sec3_1
-    from omniproof.gains import lyapunov
+    from omniproof.model.gains import lyapunov
 
     monkeypatch.setattr(sec3_1, "lyapunov", lambda *a, kt: 2.0 * lyapunov(*a, kt=kt))
     assert _run("sec3.1-convergence").verdict != "verified"

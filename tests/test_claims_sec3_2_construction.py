@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from omniproof.controller import control, control_eq9
-from omniproof.eta import eta_step
+from omniproof.model.controller import control, control_eq9
+from omniproof.model.eta import eta_step
 
 EXPECTED = {
     "eq11-OE": "corrected",
@@ -143,9 +143,9 @@ def test_solver_claims_carry_their_obligations(claim_result):
 # mutation tests: the same checks, fed a deliberately wrong (or the derived) form, must change verdict
 # --------------------------------------------------------------------------------------------------
 
-from omniproof import construction  # noqa: E402
 from omniproof.claims import registry  # noqa: E402
 from omniproof.claims import sec3_2_construction as C  # noqa: E402
+from omniproof.symbolic import construction  # noqa: E402
 
 
 def _run(cid):
@@ -160,7 +160,7 @@ def test_mutation_eq11_OE_printed_as_the_sum_would_verify(monkeypatch):
 def test_mutation_eq11_reference_to_a_controller_would_verify(monkeypatch):
     import sympy as sp
 
-    from omniproof import error_model
+    from omniproof.model import error_model
 
     def seven_is_nine(s=None):  # pretend "(7)" were the controller (9)
         s = s or error_model.error_symbols()
@@ -206,7 +206,7 @@ def test_mutation_eq15_inside_with_the_printed_law_is_not_verified(monkeypatch):
 
 
 def test_mutation_eq15_inside_sampling_with_the_printed_law_is_not_verified(monkeypatch):
-    from omniproof import eq15_sampling
+    from omniproof.simulation import eq15_sampling
 
     real = eq15_sampling._control_arrays
     monkeypatch.setattr(
@@ -229,7 +229,7 @@ def test_mutation_gains_positive_with_a_strict_eta_is_not_refuted(monkeypatch):
 
 
 def test_mutation_eta_properties_with_a_strict_eta_are_not_refuted(monkeypatch):
-    from omniproof.eta import get_eta
+    from omniproof.model.eta import get_eta
 
     monkeypatch.setattr(C, "eta_step", get_eta("tanh"))
     assert _run("sec3.2-eta-properties").verdict not in ("refuted", "corrected")

@@ -6,9 +6,9 @@ import math
 
 import pytest
 
-from omniproof import gains
 from omniproof.claims import registry
-from omniproof.smt import zabs
+from omniproof.model import gains
+from omniproof.proofs.smt import zabs
 
 EXPECTED = {
     "eq12": "verified",
@@ -109,8 +109,9 @@ def test_eq12_printed_eq5_does_not_imply(claim_result):
 
 import dataclasses  # noqa: E402
 
-from omniproof import chain, kt_bound  # noqa: E402
-from omniproof.smt import chain_status  # noqa: E402
+from omniproof.proofs import chain  # noqa: E402
+from omniproof.proofs.smt import chain_status  # noqa: E402
+from omniproof.symbolic import kt_bound  # noqa: E402
 
 #: per step of the chain, an assumption it really needs (dropping it gives a z3 counterexample)
 _NEEDED = {1: "kt", 2: "sinc", 3: "kt", 4: "Vdecr", 5: "eq13", 6: "mu"}

@@ -85,7 +85,7 @@ def test_sec4_checks_can_fail(monkeypatch):
     from dataclasses import replace
 
     from omniproof.claims import sec4
-    from omniproof.reproduce import run_sec4, summarize
+    from omniproof.simulation.sec4 import run_sec4, summarize
 
     good = [summarize(run_sec4(eta=e)) for e in ("tanh", "rational", "exp")]
     monkeypatch.setattr(sec4, "_runs", lambda variant: [replace(good[0], converged=False), *good[1:]])

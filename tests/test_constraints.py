@@ -1,4 +1,4 @@
-"""omniproof.constraints (eq. 3, 5) and omniproof.plotting.octahedron (Fig. 2)."""
+"""omniproof.model.constraints (eq. 3, 5) and omniproof.report.plotting.octahedron (Fig. 2)."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from omniproof.constraints import ReferenceCheck, check_reference, octahedron_load, require_reference
-from omniproof.kinematics import octahedron_vertices, wheel_speeds
-from omniproof.plotting.octahedron import FIGSIZE, octahedron_faces, plot_octahedron
+from omniproof.model.constraints import ReferenceCheck, check_reference, octahedron_load, require_reference
+from omniproof.model.kinematics import octahedron_vertices, wheel_speeds
+from omniproof.report.plotting.octahedron import FIGSIZE, octahedron_faces, plot_octahedron
 
 RNG_SEED = 12
 

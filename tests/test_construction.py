@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from omniproof.construction import (
+from omniproof.symbolic.construction import (
     boundary_residuals,
     compare_eq15,
     construction_points,
@@ -83,7 +83,8 @@ def test_construction_points_lie_in_the_octahedron_and_M_N_P_on_its_boundary():
 def test_construction_helpers_reject_bad_input():
     import pytest
 
-    from omniproof import chain, construction
+    from omniproof.proofs import chain
+    from omniproof.symbolic import construction
 
     with pytest.raises(ValueError, match="n_points must be an integer >= 1"):
         construction.compare_eq15(n_points=0)

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from omniproof.construction import numpy_agreement
-from omniproof.controller import _control_core, control, control_eq9, sinc
-from omniproof.eq15_sampling import inside_sampling
-from omniproof.eta import eta_tanh
+from omniproof.model.controller import _control_core, control, control_eq9, sinc
+from omniproof.model.eta import eta_tanh
+from omniproof.simulation.eq15_sampling import inside_sampling
+from omniproof.symbolic.construction import numpy_agreement
 
 KW = {"V": 2.0, "d": 0.7, "kt": 1.6203e-4}
 

@@ -1,4 +1,4 @@
-"""omniproof.error_model: eq. (6), (7) symbolic derivation, numeric helpers, RK4 integration."""
+"""omniproof.model.error_model: eq. (6), (7) symbolic derivation, numeric helpers, RK4 integration."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from omniproof.error_model import (
+from omniproof.model.error_model import (
     ErrorRates,
     TrackingErrors,
     derive_error_dynamics,
@@ -20,7 +20,7 @@ from omniproof.error_model import (
     printed_error_dynamics,
     tracking_errors,
 )
-from omniproof.kinematics import body_to_world, rotation
+from omniproof.model.kinematics import body_to_world, rotation
 
 RNG_SEED = 7
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from omniproof.eta import ETAS, NONSTRICT_ETAS, check_eta, eta_clip, eta_step, get_eta
+from omniproof.model.eta import ETAS, NONSTRICT_ETAS, check_eta, eta_clip, eta_step, get_eta
 
 
 @pytest.mark.parametrize("name", sorted(ETAS))

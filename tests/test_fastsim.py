@@ -1,4 +1,4 @@
-"""The fast kernel (omniproof.fastsim) against the numpy law of eq. (15) and the numpy RK4 simulator (Sec. 4)."""
+"""The fast kernel (omniproof.simulation.fastsim) against the numpy law of eq. (15) and numpy RK4 (Sec. 4)."""
 
 from __future__ import annotations
 
@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from omniproof import fastsim
-from omniproof.controller import _control_core
-from omniproof.eta import ETAS
-from omniproof.references import random_reference, sec4_reference
-from omniproof.simulation import kt_sec4, simulate
+from omniproof.model.controller import _control_core
+from omniproof.model.eta import ETAS
+from omniproof.model.references import random_reference, sec4_reference
+from omniproof.simulation import fastsim
+from omniproof.simulation.closed_loop import kt_sec4, simulate
 
 V, D = 2.0, 0.7
 VARIANTS = ("derived", "printed")
@@ -24,7 +24,7 @@ def _compiled():
 
 
 def _law_numpy(pose, rows, kt, eta1, eta2, eta3, variant):
-    """Eq. (6) errors, law (15) by omniproof.controller._control_core, kinematics (1): the numpy way."""
+    """Eq. (6) errors, law (15) by omniproof.model.controller._control_core, kinematics (1): the numpy way."""
     x, y, th = pose.T
     xr, yr, thr, _, _, vxr, vyr, wr = rows.T
     c, s = np.cos(th), np.sin(th)
@@ -113,7 +113,7 @@ def _poses(rng, n):
 @pytest.mark.parametrize("variant", VARIANTS)
 @pytest.mark.parametrize("eta", ETA_NAMES)
 def test_sec4_trajectory_matches_numpy_rk4(variant, eta):
-    """Sec. 4 reference, random poses: fast RK4 and omniproof.simulation.simulate agree to 1e-9 at dt = 1 ms."""
+    """Sec. 4 reference, random poses: fast RK4 and numpy simulate() agree to 1e-9 at dt = 1 ms."""
     ref = sec4_reference()
     pose = _poses(np.random.default_rng(4), 20)
     kt = kt_sec4(ref, pose, d=D, eps=0.01)
@@ -166,7 +166,7 @@ def test_refine_without_kinks_is_plain_rk4():
 def test_kink_refinement_beats_plain_rk4_at_1ms():
     """Sec. 4, random poses: dt = 2.5 ms with kink refinement has a smaller worst pose error (vs cvodes)
     than plain RK4 at dt = 1 ms, refining under 2% of the robot-steps."""
-    from omniproof.casadi_ref import reference_trajectory
+    from omniproof.simulation.casadi_ref import reference_trajectory
 
     ref = sec4_reference()
     pose = _poses(np.random.default_rng(2026), 4)
@@ -203,7 +203,7 @@ def test_bad_input_names_the_parameter():
 
 def test_reference_breaking_eq5_rejected():
     """As simulation.simulate: the law needs the reference inside the octahedron (eq. 5)."""
-    from omniproof.references import SinusoidReference
+    from omniproof.model.references import SinusoidReference
 
     ref = SinusoidReference(
         np.array([[[1.0]], [[0.0]], [[0.0]]]), np.full((3, 1, 1), 2.1), np.zeros((3, 1, 1)), np.zeros(3)

@@ -1,4 +1,4 @@
-"""Tests of omniproof.gains and omniproof.kt_bound: eq. (10), (13), the closed form (eq. 14), Sec. 4's k_t."""
+"""omniproof.model.gains, omniproof.symbolic.kt_bound, omniproof.proofs.kt_bound: eq. (10), (13), (14), Sec. 4's k_t."""
 
 from __future__ import annotations
 
@@ -8,7 +8,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from omniproof import gains, kt_bound
+from omniproof.model import gains
+from omniproof.proofs import kt_bound as kt_proofs
+from omniproof.symbolic import kt_bound
 
 SEC4 = dict(kt_bound.SEC4_PARAMS)
 SEC4_ERR = (0.5, -0.2, math.pi / 4)
@@ -37,8 +39,8 @@ def test_sec4_initial_errors_by_eq6():
     xe, ye, te = kt_bound.sec4_initial_errors()
     assert (xe, ye) == (sp.Rational(1, 2), sp.Rational(-1, 5))
     assert sp.simplify(te - sp.pi / 4) == 0
-    # numpy route of eq. (6) (omniproof.error_model) at the Sec. 4 reference at t = 0
-    error_model = pytest.importorskip("omniproof.error_model")
+    # numpy route of eq. (6) (omniproof.model.error_model) at the Sec. 4 reference at t = 0
+    error_model = pytest.importorskip("omniproof.model.error_model")
     t = 0.0
     ref = (
         0.75 * math.sin(2 * math.pi * t / 45),
@@ -141,7 +143,7 @@ def test_residual_validates_kt():
         gains.eq13_residual(-1.0, *SEC4_ERR, **SEC4)
 
 
-# --- symbolic identities of omniproof.kt_bound, also evaluated at seeded random points -------------------
+# --- symbolic identities of omniproof.symbolic.kt_bound, also evaluated at seeded random points -------------------
 
 
 def test_derivation_symbolic_flags():
@@ -176,12 +178,12 @@ def test_derivation_numerically_at_random_points():
 
 
 def test_eq13_uniqueness_lemmas_proved():
-    res = kt_bound.eq13_uniqueness_proofs()
+    res = kt_proofs.eq13_uniqueness_proofs()
     assert [r.status for r in res] == ["proved"] * 5
 
 
 def test_alpha_inside_guarantee_proved():
-    assert kt_bound.alpha_inside_guarantee_proof().proved
+    assert kt_proofs.alpha_inside_guarantee_proof().proved
 
 
 def test_sec4_kt_both_numbers():
@@ -204,8 +206,11 @@ def test_round_sig():
         (lambda: gains.lyapunov([1.0, float("nan")], 0.0, 0.0, kt=1.0), "xe must be finite"),
         (lambda: gains.lyapunov([], 0.0, 0.0, kt=1.0), "xe must not be empty"),
         (lambda: gains.lyapunov(0.0, "a", 0.0, kt=1.0), "ye must be an array of real numbers"),
-        (lambda: __import__("omniproof.kt_bound").kt_bound.round_sig(1.0, 0), "sig must be an integer >= 1"),
-        (lambda: __import__("omniproof.kt_bound").kt_bound.random_kt_points(0, seed=1), "n must be an integer >= 1"),
+        (lambda: kt_bound.round_sig(1.0, 0), "sig must be an integer >= 1"),
+        (
+            lambda: kt_bound.random_kt_points(0, seed=1),
+            "n must be an integer >= 1",
+        ),
     ],
 )
 def test_public_helpers_reject_bad_input(call, needle):
@@ -216,7 +221,7 @@ def test_public_helpers_reject_bad_input(call, needle):
 def test_identity_helper_needs_both_halves():
     import sympy as sp
 
-    from omniproof.identity import identity_holds, numeric_zero
+    from omniproof.symbolic.identity import identity_holds, numeric_zero
 
     x = sp.Symbol("x", real=True)
     assert identity_holds(sp.sin(x) ** 2 + sp.cos(x) ** 2, sp.Integer(1), seed=3)

@@ -1,4 +1,4 @@
-"""omniproof.kinematics: eq. (1), (2), (4) symbolic and numeric forms, checked against each other."""
+"""omniproof.model.kinematics: eq. (1), (2), (4) symbolic and numeric forms, checked against each other."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from omniproof.kinematics import (
+from omniproof.model.kinematics import (
     body_to_world,
     kinematic_model,
     octahedron_vertices,
@@ -126,7 +126,7 @@ def test_eq2_wheel_speeds_names_the_unbroadcastable_parameters():
 
 
 def test_eq1_body_to_world_rejects_nan():
-    from omniproof.kinematics import body_to_world
+    from omniproof.model.kinematics import body_to_world
 
     with pytest.raises(ValueError, match=r"theta must be finite.*got nan"):
         body_to_world(float("nan"), 0.0, 0.0, 0.0)

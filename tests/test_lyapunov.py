@@ -1,4 +1,4 @@
-"""omniproof.lyapunov: eq. (10) under the law (9), the decay bound, and the conditions of Sec. 3.1."""
+"""omniproof.symbolic.lyapunov: eq. (10) under the law (9), the decay bound, and the conditions of Sec. 3.1."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from omniproof.error_model import error_symbols, printed_error_dynamics
-from omniproof.gains import lyapunov
-from omniproof.lyapunov import (
+from omniproof.model.error_model import error_symbols, printed_error_dynamics
+from omniproof.model.gains import lyapunov
+from omniproof.symbolic.lyapunov import (
     CONDITIONS,
     check_conditions,
     decay_bound,
@@ -74,8 +74,8 @@ def test_eq10_time_varying_kt_extra_term():
 
 def test_eq10_time_varying_kt_extra_term_numeric():
     # central difference of V(e(t), k_t(t)) along the loop vs printed Vdot + the derived extra term
-    from omniproof.controller import control_eq9
-    from omniproof.error_model import error_dynamics
+    from omniproof.model.controller import control_eq9
+    from omniproof.model.error_model import error_dynamics
 
     rng = np.random.default_rng(RNG_SEED)
     xe, ye, te, vxr, vyr, wr = rng.uniform(-1, 1, 6)

@@ -1,4 +1,4 @@
-"""omniproof.montecarlo: determinism, chunking, replay of worst cases, the k_t probe (eq. 13), the CLI."""
+"""omniproof.simulation.montecarlo: determinism, chunking, replay of worst cases, the k_t probe (eq. 13), the CLI."""
 
 from __future__ import annotations
 
@@ -8,12 +8,12 @@ import math
 import numpy as np
 import pytest
 
-from omniproof import montecarlo as mc
 from omniproof.cli import main
-from omniproof.controller import control
-from omniproof.gains import kt_closed_form, kt_from_bound
-from omniproof.kt_probe import kt_probe
-from omniproof.replay import replay, witness
+from omniproof.model.controller import control
+from omniproof.model.gains import kt_closed_form, kt_from_bound
+from omniproof.simulation import montecarlo as mc
+from omniproof.simulation.kt_probe import kt_probe
+from omniproof.simulation.replay import replay, witness
 
 # Small campaigns: 12 trajectories (two of each eta combination), 2 s horizon.
 N, T = 12, 2.0

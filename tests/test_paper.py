@@ -1,12 +1,12 @@
-"""The Sec. 4 set-up is stated once (omniproof.paper) and the numeric reference agrees with it."""
+"""The Sec. 4 set-up is stated once (omniproof.model.paper) and the numeric reference agrees with it."""
 
 from __future__ import annotations
 
 import numpy as np
 import sympy as sp
 
-from omniproof.paper import SEC4, sec4_initial_errors, sec4_reference_sympy
-from omniproof.references import sec4_reference
+from omniproof.model.paper import SEC4, sec4_initial_errors, sec4_reference_sympy
+from omniproof.model.references import sec4_reference
 
 
 def test_sec4_parameters_as_printed():

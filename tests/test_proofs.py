@@ -4,7 +4,15 @@ from __future__ import annotations
 
 import pytest
 
-from omniproof.proofs import LEMMA_NAMES, all_lemmas, chain_inside, lemma, replay_witness, witness, witness_chain
+from omniproof.proofs.construction import (
+    LEMMA_NAMES,
+    all_lemmas,
+    chain_inside,
+    lemma,
+    replay_witness,
+    witness,
+    witness_chain,
+)
 
 PRINTED_FAILS = {"C-closed", "C-strict", "D-closed", "D-strict", "k_theta-nonneg", "k_theta-pos"}
 POS_CLOSED = {"k_x-pos-closed", "k_y-pos-closed", "k_theta-pos-closed"}
@@ -82,7 +90,7 @@ def test_bad_lemma_names_and_variants_are_rejected():
 
 
 def test_obligations_markdown_escapes_absolute_values():
-    from omniproof.smt import ProofResult, obligations_markdown
+    from omniproof.proofs.smt import ProofResult, obligations_markdown
 
     md = obligations_markdown([ProofResult("lemma", "|v_x| + |v_y| <= V", "proved", 0.00123)])
     row = md.splitlines()[2]

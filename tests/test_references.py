@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from omniproof.references import (
+from omniproof.model.references import (
     SinusoidReference,
     check_feasible,
     random_reference,

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from omniproof import reproduce
 from omniproof.cli import main
+from omniproof.simulation import sec4 as reproduce
 
 
 @pytest.fixture(scope="module")
@@ -86,8 +86,8 @@ def test_summarize_flags_failures():
 
     import numpy as np
 
-    from omniproof.references import SinusoidReference
-    from omniproof.simulation import simulate
+    from omniproof.model.references import SinusoidReference
+    from omniproof.simulation.closed_loop import simulate
 
     short = reproduce.summarize(reproduce.run_sec4(T=1.0))
     assert not short.converged and math.isnan(short.time_to_tol)

@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from omniproof.gains import lyapunov
-from omniproof.kinematics import body_to_world, wheel_speeds
-from omniproof.references import SinusoidReference, random_reference, sec4_reference
-from omniproof.simulation import closed_loop_rhs, initial_errors, kt_sec4, simulate
+from omniproof.model.gains import lyapunov
+from omniproof.model.kinematics import body_to_world, wheel_speeds
+from omniproof.model.references import SinusoidReference, random_reference, sec4_reference
+from omniproof.simulation.closed_loop import closed_loop_rhs, initial_errors, kt_sec4, simulate
 
 SEED = 7
 POSE0 = (-0.5, 0.2, 0.0)
@@ -86,7 +86,7 @@ def test_eq1_pose_follows_inputs_sec4():
 
 def test_one_rk4_step_by_hand(batch):
     ref, pose0, V, d, _ = batch
-    from omniproof.eta import eta_tanh
+    from omniproof.model.eta import eta_tanh
 
     kw = dict(V=V, d=d, kt=np.full(40, 1e-3), eta1=eta_tanh, eta2=eta_tanh, eta3=eta_tanh, variant="derived")
     h = 0.01

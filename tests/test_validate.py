@@ -1,4 +1,4 @@
-"""omniproof._validate: every check names the parameter, the value and the allowed range."""
+"""omniproof.util.validate: every check names the parameter, the value and the allowed range."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from omniproof._validate import check_choice, check_finite_array, check_open_interval, check_positive
+from omniproof.util.validate import check_choice, check_finite_array, check_open_interval, check_positive
 
 
 @pytest.mark.parametrize("value", [0, -1.5, math.inf, math.nan])
@@ -73,7 +73,7 @@ def test_check_choice():
 
 
 def test_check_int_names_parameter_value_and_range():
-    from omniproof._validate import check_int
+    from omniproof.util.validate import check_int
 
     assert check_int("n", 3, 1) == 3
     for bad in (0, -1, 1.5, True, "2", None):

@@ -18,6 +18,12 @@ Methods (kinds of evidence, kept apart)
 ``solver proof`` (z3: the negation is unsat), ``sampling`` (random points; evidence, not proof),
 ``simulation`` (integrated trajectories; evidence, not proof), ``text consistency`` (the printed
 text compared with itself or with the derivation).
+
+Layer 5, the claims: this registry and one module of checks per part of the paper (``sec2``, ``sec3_1``,
+``sec3_2_kt``, ``sec3_2_construction``, ``sec4``, ``montecarlo``).
+
+May import: :mod:`omniproof.util`, :mod:`omniproof.model`, :mod:`omniproof.symbolic`, :mod:`omniproof.proofs`,
+:mod:`omniproof.simulation`; never the report or the command line.
 """
 
 from __future__ import annotations

@@ -4,9 +4,9 @@ Ids: ``mc-derived-inputs-inside``, ``mc-derived-lyapunov``, ``mc-derived-gains-n
 ``mc-derived-converge``, the same with ``mc-printed-`` (eq. (15) exactly as printed), and
 ``mc-kt-conservativeness`` (k_t above the bound (13)).  Method: simulation (fixed-step RK4 over random
 references satisfying eq. (5), random initial poses, random V, d, eps, alpha, mu, three etas;
-:mod:`omniproof.montecarlo`).  Evidence, not proof; a violation found is a refutation whose worst case
-replays alone (:func:`omniproof.replay.replay`) and whose worst state replays through
-:func:`omniproof.control` (:func:`omniproof.replay.witness`).
+:mod:`omniproof.simulation.montecarlo`).  Evidence, not proof; a violation found is a refutation whose worst case
+replays alone (:func:`omniproof.simulation.replay.replay`) and whose worst state replays through
+:func:`omniproof.control` (:func:`omniproof.simulation.replay.witness`).
 """
 
 from __future__ import annotations
@@ -14,9 +14,8 @@ from __future__ import annotations
 import functools
 from dataclasses import replace
 
-from .. import config
-from ..kt_probe import KtProbe, kt_probe
-from ..montecarlo import (
+from ..simulation.kt_probe import KtProbe, kt_probe
+from ..simulation.montecarlo import (
     CONV_TOL,
     ETA_COMBOS,
     GAIN_TOL,
@@ -29,7 +28,8 @@ from ..montecarlo import (
     default_samples,
     run_campaign,
 )
-from ..replay import replay, witness
+from ..simulation.replay import replay, witness
+from ..util import config
 from . import Outcome, claim, decide
 
 __all__ = ["SEED", "campaign", "probe"]

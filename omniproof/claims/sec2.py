@@ -12,12 +12,19 @@ import numpy as np
 import sympy as sp
 import z3
 
-from ..constraints import octahedron_load
-from ..error_model import eq6_matrix, error_symbols, tracking_errors
-from ..kinematics import body_to_world, kinematic_model, octahedron_vertices, rotation, so3_residuals, wheel_matrix
-from ..kinematics import wheel_speeds as np_wheel_speeds
-from ..paper import SEC4, sec4_reference_sympy
-from ..smt import prove, zabs
+from ..model.constraints import octahedron_load
+from ..model.error_model import eq6_matrix, error_symbols, tracking_errors
+from ..model.kinematics import (
+    body_to_world,
+    kinematic_model,
+    octahedron_vertices,
+    rotation,
+    so3_residuals,
+    wheel_matrix,
+)
+from ..model.kinematics import wheel_speeds as np_wheel_speeds
+from ..model.paper import SEC4, sec4_reference_sympy
+from ..proofs.smt import prove, zabs
 from . import claim, decide
 
 __all__ = ["sec4_reference_sympy", "wheel_speed_exprs", "octahedron_facets", "SEC4_V", "SEC4_D", "SEC4_EPS"]
@@ -221,7 +228,7 @@ def check_eq3_octahedron():
         vals = [sp.simplify((nrm.T * u)[0]) for _, nrm in facets]
         max_ok = max_ok and all(bool(sp.simplify(load - v).is_nonnegative) for v in vals)
         max_ok = max_ok and any(sp.simplify(load - v) == 0 for v in vals)
-    # numeric replay of the vertices through omniproof.kinematics / constraints
+    # numeric replay of the vertices through omniproof.model.kinematics / constraints
     vn = octahedron_vertices(V=SEC4_V, d=SEC4_D)
     sym_n = np.array([[float(x.subs({V: SEC4_V, d: SEC4_D})) for x in v] for v in verts])
     load_v = octahedron_load(vn[:, 0], vn[:, 1], vn[:, 2], V=SEC4_V, d=SEC4_D)

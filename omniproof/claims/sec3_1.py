@@ -11,12 +11,12 @@ import math
 import numpy as np
 import sympy as sp
 
-from ..config import pick
-from ..controller import sinc
-from ..error_model import derive_error_dynamics, error_dynamics, tracking_errors
-from ..gains import lyapunov
-from ..kinematics import body_to_world
-from ..lyapunov import (
+from ..model.controller import sinc
+from ..model.error_model import derive_error_dynamics, error_dynamics, tracking_errors
+from ..model.gains import lyapunov
+from ..model.kinematics import body_to_world
+from ..model.paper import SEC4, sec4_reference_sympy
+from ..symbolic.lyapunov import (
     CONDITIONS,
     check_conditions,
     decay_bound,
@@ -27,7 +27,7 @@ from ..lyapunov import (
     sinc_bound_certificate,
     vdot_numeric,
 )
-from ..paper import SEC4, sec4_reference_sympy
+from ..util.config import pick
 from . import claim, decide
 
 __all__ = ["SEC4_POSE0", "sec4_initial_errors"]
@@ -41,8 +41,8 @@ _SEED = 20240602
 def sec4_initial_errors():
     """Eq. (6) at t = 0 for the Sec. 4 reference and initial pose: (x_e(0), y_e(0), theta_e(0)) = (0.5, -0.2, pi/4).
 
-    The numeric route, through :func:`omniproof.error_model.tracking_errors` (claim ``eq8`` replays its
-    counterexample there); the exact values are :func:`omniproof.paper.sec4_initial_errors`.
+    The numeric route, through :func:`omniproof.model.error_model.tracking_errors` (claim ``eq8`` replays its
+    counterexample there); the exact values are :func:`omniproof.model.paper.sec4_initial_errors`.
     """
     t = sp.Symbol("t", real=True)
     ref0 = [float(e.subs(t, 0)) for e in sec4_reference_sympy(t)]
@@ -184,7 +184,7 @@ def check_sinc():
         f"$\\lim_{{x \\to 0}} \\sin x / x = {sp.latex(cert.limit_at_0)}$, so defining the value 1 at 0 makes it "
         "continuous. Bound $|\\sin x / x| \\le 1$: $f(x) = x - \\sin x$ and $g(x) = x + \\sin x$ vanish at 0 and "
         "have $f' = 2\\sin^2(x/2) \\ge 0$, $g' = 2\\cos^2(x/2) \\ge 0$, so $|\\sin x| \\le x$ for $x \\ge 0$; "
-        f"sinc is even ({cert.even}).\n\nNumeric: `omniproof.controller.sinc` at {x.size} seeded points: "
+        f"sinc is even ({cert.even}).\n\nNumeric: `omniproof.model.controller.sinc` at {x.size} seeded points: "
         f"max |sinc| - 1 = {bound_dev:.1e}; sinc(0) = 1, |sinc(1e-8) - 1| = {cont_dev:.1e}."
     )
     return decide(

@@ -14,19 +14,19 @@ import math
 import numpy as np
 import sympy as sp
 
-from ..config import pick
-from ..construction import (
+from ..model.controller import control, control_eq9
+from ..model.eta import check_eta, eta_clip, eta_step
+from ..proofs.construction import all_lemmas, chain_inside, replay_witness, witness, witness_chain
+from ..proofs.smt import ProofResult, obligations_markdown
+from ..simulation.eq15_sampling import LOAD_TOL, inside_sampling
+from ..symbolic.construction import (
     boundary_residuals,
     compare_eq15,
     eq11_check,
     numpy_agreement,
     reading_b_endpoint_load,
 )
-from ..controller import control, control_eq9
-from ..eq15_sampling import LOAD_TOL, inside_sampling
-from ..eta import check_eta, eta_clip, eta_step
-from ..proofs import all_lemmas, chain_inside, replay_witness, witness, witness_chain
-from ..smt import ProofResult, obligations_markdown
+from ..util.config import pick
 from . import claim, decide
 
 __all__: list[str] = []
@@ -475,7 +475,8 @@ def check_eq15_inside_sampling():
         f"{r.n} admissible samples (seed {r.seed}): derived max load {r.max_load:.15f} (tol {LOAD_TOL:g}), "
         f"{r.n_outside} outside, {r.n_negative_gain} negative gains; printed: {r.printed_n_outside} outside "
         f"(max load {r.printed_max_load:.4f}), {r.printed_n_negative_k_theta} with k_theta < 0",
-        details=f"Samples from `omniproof.eq15_sampling.sample_admissible` (seed {r.seed}); eta groups {r.eta_groups}; "
+        details=f"Samples from `omniproof.simulation.eq15_sampling.sample_admissible` (seed {r.seed}); "
+        f"eta groups {r.eta_groups}; "
         f"max load of B {r.max_load_B:.6f}; first {r.n_public_checked} samples re-run through `omniproof.control` "
         f"(max load difference {r.public_max_diff:.3g}). Worst printed sample: {r.worst_printed}.",
         data={

@@ -1,17 +1,21 @@
 """Claims of Sec. 3.2, first part: eq. (12), the k_t bound (13), its closed form (eq. 14 here), the chain of
 inequalities after (13) (one claim per printed relation, plus its conclusion), and the k_t value of Sec. 4.
 
-Derivations live in :mod:`omniproof.kt_bound` (sympy, z3) and :mod:`omniproof.chain` (z3 lemmas); this module
-turns their computed results into verdicts with :func:`omniproof.claims.decide`.
+Derivations live in :mod:`omniproof.symbolic.kt_bound` (sympy), :mod:`omniproof.proofs.kt_bound` and
+:mod:`omniproof.proofs.chain` (z3 lemmas); this module turns their computed results into verdicts with
+:func:`omniproof.claims.decide`.
 """
 
 from __future__ import annotations
 
 import z3
 
-from .. import chain, gains, kt_bound
-from ..config import pick
-from ..smt import ProofResult, chain_status, obligations_markdown, prove, zabs
+from ..model import gains
+from ..proofs import chain
+from ..proofs import kt_bound as kt_proofs
+from ..proofs.smt import ProofResult, chain_status, obligations_markdown, prove, zabs
+from ..symbolic import kt_bound
+from ..util.config import pick
 from . import Outcome, claim, decide
 
 __all__: list[str] = []
@@ -107,7 +111,7 @@ def _random_root_checks() -> dict[str, float]:
 )
 def _check_eq13_implicit() -> Outcome:
     der = kt_bound.derive_kt()
-    proofs = list(kt_bound.eq13_uniqueness_proofs())
+    proofs = list(kt_proofs.eq13_uniqueness_proofs())
     status = chain_status(proofs)
     sym_ok = der.quadratic13_ok and der.root13_ok and der.g_at_bound_ok and der.f_derivative_positive
     num = _random_root_checks()
@@ -331,7 +335,7 @@ def _check_eq14() -> Outcome:
     der = kt_bound.derive_kt()
     s4 = kt_bound.sec4_kt()
     num = _random_closed_form_checks()
-    guarantee = kt_bound.alpha_inside_guarantee_proof()
+    guarantee = kt_proofs.alpha_inside_guarantee_proof()
     tol = 1e-12
     x0, y0, t0 = (float(v) for v in kt_bound.sec4_initial_errors())
     replay = gains.eq13_residual(s4.closed_form_numpy, x0, y0, t0, **kt_bound.SEC4_PARAMS)

@@ -3,18 +3,18 @@ in the octahedron of eq. (3), and the Lyapunov function (10) does not increase a
 
 Ids: ``sec4-errors-converge``, ``sec4-inputs-inside`` (the law (15) as derived),
 ``sec4-printed-errors-converge``, ``sec4-printed-inputs-inside`` (eq. (15) exactly as printed),
-``sec4-lyapunov``.  Method: simulation (fixed-step RK4, :mod:`omniproof.simulation`), run for each of
+``sec4-lyapunov``.  Method: simulation (fixed-step RK4, :mod:`omniproof.simulation.closed_loop`), run for each of
 the three shipped eta functions because the paper does not say which one it used.  Evidence, not proof.
 """
 
 from __future__ import annotations
 
-from ..constraints import octahedron_load
-from ..controller import control
-from ..eta import ETAS
-from ..references import sec4_reference
-from ..reproduce import CONVERGENCE_TOL, LYAPUNOV_RTOL, SEC4, Sec4Summary, default_dt, run_sec4, summarize
-from ..simulation import simulate
+from ..model.constraints import octahedron_load
+from ..model.controller import control
+from ..model.eta import ETAS
+from ..model.references import sec4_reference
+from ..simulation.closed_loop import simulate
+from ..simulation.sec4 import CONVERGENCE_TOL, LYAPUNOV_RTOL, SEC4, Sec4Summary, default_dt, run_sec4, summarize
 from . import claim, decide
 
 __all__ = ["replay_state"]

@@ -1,0 +1,125 @@
+"""``omniproof verify --report DIR``: a Markdown report of every claim, with figures.
+
+The report holds the verdict table (the same as the terminal's), then one section per claim: the
+statement as printed, the method and its assumptions, the verdict and evidence, the corrected form
+where there is one, the counterexample as numbers, and the check's own details (derivations,
+obligations with solver times).  Figures are written as PNG beside ``report.md``.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+
+from ..claims import ClaimResult
+
+__all__ = ["write_report", "FIGURES"]
+
+
+def _fig_octahedron():
+    from ..model.paper import SEC4
+    from .plotting.octahedron import plot_octahedron
+
+    return plot_octahedron(V=SEC4.V, d=SEC4.d).figure
+
+
+def _fig_construction():
+    from .plotting.construction import plot_construction
+
+    return plot_construction()[0].figure
+
+
+def _sec4_run():
+    from ..simulation.sec4 import run_sec4
+
+    return run_sec4()
+
+
+def _fig_sec4(name: str):
+    from .plotting import simulation as ps
+
+    return getattr(ps, name)(_sec4_run())
+
+
+#: Report figures: (file name, caption, function returning a matplotlib Figure).
+FIGURES: tuple[tuple[str, str, Callable], ...] = (
+    ("fig2_octahedron.png", "Eq. (3): the admissible-input octahedron at V = 2, d = 0.7 (Fig. 2).", _fig_octahedron),
+    ("fig2_construction.png", "Sec. 3.2: the vectors OA, AB, BC, CD, DE and the points M, N, P.", _fig_construction),
+    ("fig3_trajectory_errors.png", "Sec. 4 (derived law, eta = tanh): trajectory and errors (Fig. 3).",
+     lambda: _fig_sec4("plot_trajectory_errors")),
+    ("fig4_inputs.png", "Sec. 4: velocities and control inputs (Fig. 4).", lambda: _fig_sec4("plot_inputs")),
+    ("sec4_load.png", "Sec. 4: octahedron load (|v_x| + |v_y| + d|omega|)/V.", lambda: _fig_sec4("plot_load")),
+    ("sec4_wheels.png", "Sec. 4: the four wheel speeds of eq. (2).", lambda: _fig_sec4("plot_wheel_speeds")),
+)  # fmt: skip
+
+
+def _md_escape(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
+
+
+def _figures(outdir: Path) -> list[tuple[str, str]]:
+    import matplotlib.pyplot as plt
+
+    made = []
+    for fname, caption, make in FIGURES:
+        fig = make()
+        fig.savefig(outdir / fname, dpi=110)
+        plt.close(fig)
+        made.append((fname, caption))
+    return made
+
+
+def write_report(results: list[ClaimResult], outdir: str | Path) -> Path:
+    """Write ``report.md`` (and its figures) into ``outdir``; return the path of ``report.md``."""
+    out = Path(outdir)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"report must be a directory; got the file {str(out)!r}")
+    out.mkdir(parents=True, exist_ok=True)
+    lines = [
+        "# omniproof report",
+        "",
+        "Machine checks of *Trajectory Tracking Control for Omnidirectional Mobile Robots with Input Constraints*.",
+        "Kinds of evidence are kept apart: *solver proof* (z3, the negation is unsat), *symbolic identity* "
+        "(sympy simplification to zero plus random numeric evaluation), *sampling* and *simulation* "
+        "(evidence, not proof), *text consistency* (the printed text against itself or the derivation).",
+        "",
+        "| id | verdict | method | evidence | seconds |",
+        "|---|---|---|---|---|",
+    ]
+    for r in results:
+        lines.append(
+            f"| [{r.id}](#{r.id.replace('.', '')}) | **{r.verdict}** | {r.method} | "
+            f"{_md_escape(r.evidence)} | {r.seconds:.2f} |"
+        )
+    counts = {v: sum(r.verdict == v for r in results) for v in ("verified", "corrected", "refuted", "inconclusive")}
+    lines += ["", ", ".join(f"{n} {v}" for v, n in counts.items()) + f"; {len(results)} claims.", ""]
+    for r in results:
+        lines += [f"## {r.id}", "", f"*Section {r.section}. Method: {r.method}. Verdict: **{r.verdict}**.*", ""]
+        lines += ["**As printed:** " + r.statement, ""]
+        if r.assumptions:
+            lines += ["**Assumptions:**", ""] + [f"- {a}" for a in r.assumptions] + [""]
+        lines += ["**Evidence:** " + r.evidence, ""]
+        if r.corrected:
+            lines += ["**Derived form that holds:** " + r.corrected, ""]
+        if r.counterexample:
+            lines += [
+                "**Counterexample** (replays through the numeric implementation):",
+                "",
+                "```json",
+                json.dumps(r.counterexample, indent=2, default=str),
+                "```",
+                "",
+            ]
+        if r.details:
+            lines += [r.details, ""]
+        if r.error:
+            lines += [f"**The check crashed:** `{r.error}`", ""]
+    figs = _figures(out)
+    if figs:
+        lines += ["## Figures", ""]
+        for fname, caption in figs:
+            lines += [f"![{caption}]({fname})", "", f"*{caption}*", ""]
+    path = out / "report.md"
+    path.write_text("\n".join(lines))
+    return path
