@@ -96,3 +96,17 @@ def test_obligations_markdown_escapes_absolute_values():
     row = md.splitlines()[2]
     assert row == "| `lemma` | \\|v_x\\| + \\|v_y\\| <= V | proved | 0.0012 |"
     assert row.replace("\\|", "").count("|") == 5
+
+
+def test_prove_takes_hypotheses_and_conclusion():
+    """An obligation stated as hypotheses => conclusion is proved or refuted like its violation formula."""
+    import z3
+
+    from omniproof.proofs.smt import prove
+
+    x = z3.Real("x")
+    assert prove("pos-square", hypotheses=[x > 1], conclusion=x * x > 1, variables={"x": x}).proved
+    res = prove("not-monotone", hypotheses=[x > -2], conclusion=x * x > 1, variables={"x": x})
+    assert res.status == "counterexample" and -2 < res.values["x"] and res.values["x"] ** 2 <= 1
+    with pytest.raises(ValueError, match="give either violation, or hypotheses and conclusion"):
+        prove("both", x > 0, {"x": x}, hypotheses=[x > 0], conclusion=x > 0)

@@ -9,7 +9,7 @@ example a timeout) proves nothing.  Keep obligations small and chain them (see
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -90,28 +90,42 @@ class ProofResult:
 
 def prove(
     name: str,
-    violation: z3.BoolRef,
-    variables: Mapping[str, z3.ArithRef],
+    violation: z3.BoolRef | None = None,
+    variables: Mapping[str, z3.ArithRef] | None = None,
     *,
+    hypotheses: Sequence[z3.BoolRef] | None = None,
+    conclusion: z3.BoolRef | None = None,
     statement: str = "",
     timeout_ms: int = DEFAULT_TIMEOUT_MS,
     logic: str | None = None,
 ) -> ProofResult:
-    """Ask z3 whether ``violation`` is satisfiable; ``unsat`` proves the obligation.
+    """Ask z3 whether the violation is satisfiable; ``unsat`` proves the obligation.
+
+    Two ways to state an obligation: ``hypotheses`` and ``conclusion`` (preferred: the hypotheses alone
+    can then be checked for satisfiability), or one ``violation`` formula (hypotheses AND NOT conclusion).
 
     Parameters
     ----------
     name, statement : str
         Id and human-readable statement of the obligation.
-    violation : z3.BoolRef
-        Assumptions AND NOT(conclusion).
+    violation : z3.BoolRef, optional
+        Assumptions AND NOT(conclusion); give it or ``hypotheses`` with ``conclusion``.
     variables : mapping
         Variables to read back from a model (name -> z3 term).
+    hypotheses : sequence of z3.BoolRef, optional
+        The assumptions of the obligation.
+    conclusion : z3.BoolRef, optional
+        What the hypotheses must imply.
     timeout_ms : int
         Solver timeout; always set.
     logic : str, optional
         For example ``"QF_NRA"``; default lets z3 choose.
     """
+    if (violation is None) == (hypotheses is None or conclusion is None):
+        raise ValueError(f"obligation {name!r}: give either violation, or hypotheses and conclusion")
+    if violation is None:
+        violation = z3.And(*hypotheses, z3.Not(conclusion))
+    variables = dict(variables or {})
     solver = z3.SolverFor(logic) if logic else z3.Solver()
     solver.set("timeout", int(timeout_ms))
     solver.add(violation)
