@@ -7,6 +7,7 @@
 - :mod:`~omniproof.model.eta`          Sec. 3.2: the eta functions and their properties
 - :mod:`~omniproof.model.controller`   eq. (9), (11), (15): the control laws
 - :mod:`~omniproof.model.references`   eq. (4), (5): reference trajectories
+- :mod:`~omniproof.model.baselines`    laws (9), (15) under one wheel limit: clipping, scaling
 - :mod:`~omniproof.model.paper`        the Sec. 4 set-up, stated once
 
 May import: :mod:`omniproof.util`.

@@ -7,6 +7,7 @@
 - :mod:`~omniproof.simulation.eq15_sampling`  eq. (15) at random states
 - :mod:`~omniproof.simulation.montecarlo`, :mod:`~omniproof.simulation.replay`,
   :mod:`~omniproof.simulation.kt_probe`       seeded campaigns, replay of one case, the k_t probe
+- :mod:`~omniproof.simulation.sampled`        zero-order hold: the law sampled at a control period h
 - :mod:`~omniproof.simulation.bench`          throughput figures
 
 May import: :mod:`omniproof.util`, :mod:`omniproof.model`, :mod:`omniproof.symbolic`, :mod:`omniproof.proofs`.
