@@ -26,8 +26,7 @@ from .model.paper import SEC4
 from .model.references import SinusoidReference, check_feasible, random_reference, sec4_reference
 from .simulation.closed_loop import SimResult, initial_errors, kt_sec4, simulate
 from .util.config import fast_mode, set_fast_mode
-
-__version__ = "0.1.0"
+from .util.version import __version__ as __version__
 
 __all__ = [
     "SEC4",

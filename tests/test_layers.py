@@ -55,8 +55,13 @@ def _imports(name: str, path: Path) -> set[str]:
 
 
 def layer_of(module: str) -> int | None:
-    """Index in LAYERS of the subpackage that holds ``module`` (None for the top-level package)."""
+    """Index in LAYERS of the subpackage that holds ``module`` (None for the top-level package).
+
+    ``omniproof.__main__`` (``python -m omniproof``) is the command line, so it counts as the cli layer.
+    """
     parts = module.split(".")
+    if parts[1:] == ["__main__"]:
+        return LAYERS.index("cli")
     if len(parts) < 2 or parts[1] not in LAYERS:
         return None
     return LAYERS.index(parts[1])
@@ -124,6 +129,11 @@ def test_the_check_sees_an_upward_import():
     """The check can fail: a model module that imports the claims layer is reported."""
     g = {"omniproof.model.controller": {"omniproof.claims.sec4"}, "omniproof.claims.sec4": set()}
     assert upward_imports(g) == ["omniproof.model.controller (model) imports omniproof.claims.sec4 (claims)"]
+
+
+def test_python_m_omniproof_is_the_cli_layer():
+    assert layer_of("omniproof.__main__") == LAYERS.index("cli")
+    assert "omniproof.__main__" in _modules()
 
 
 def test_no_import_cycles():

@@ -140,10 +140,13 @@ def test_cli_same_seed_same_bytes(capsys):
 
 
 def test_cli_kt_factor_and_probe(capsys):
+    """Without --seed the command line uses the claims' seed (omniproof.claims.montecarlo.SEED)."""
+    from omniproof.claims.montecarlo import SEED
+
     assert main(["montecarlo", "--samples", "6", "--horizon", "1", "--kt-factor", "3", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
-    assert d["kt_factor"] == 3.0
-    base = mc.draw_case(0, d["worst"]["index"], horizon=1.0)
+    assert d["kt_factor"] == 3.0 and d["seed"] == SEED
+    base = mc.draw_case(SEED, d["worst"]["index"], horizon=1.0)
     assert d["worst"]["kt"] == pytest.approx(3.0 * base.kt, rel=1e-15)
     assert main(["montecarlo", "--samples", "6", "--horizon", "1", "--kt-probe", "--factors", "1", "2"]) == 0
     assert "largest factor without violation" in capsys.readouterr().out
@@ -160,6 +163,13 @@ def test_cli_kt_factor_and_probe(capsys):
         (["--replay", "/nonexistent/case.json"], "no file"),
         (["--chunk", "3", "--chunks", "2", "--samples", "4"], "chunk must satisfy"),
         (["--horizon", "-1"], "horizon must be finite and > 0"),
+        (["--kt-probe", "--kt-factor", "3"], "--kt-factor applies to a campaign only, not to --kt-probe"),
+        (["--kt-probe", "--chunks", "2"], "--chunks applies to a campaign only, not to --kt-probe"),
+        (["--factors", "1", "2"], "--factors applies to --kt-probe only, not to a campaign"),
+        (["--merge", "a.json", "--seed", "3"], "--seed applies to a campaign and --kt-probe only, not to --merge"),
+        (["--replay", "{}", "--fast"], "--fast applies to a campaign and --kt-probe only, not to --replay"),
+        (["--replay", "{}", "--merge", "a.json"], "not allowed with argument"),
+        (["--kt-probe", "--replay", "{}"], "not allowed with argument"),
     ],
 )
 def test_cli_bad_input_one_line_exit_2(argv, match, capsys):

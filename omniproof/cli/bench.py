@@ -1,54 +1,119 @@
-"""``omniproof bench``: simulation throughput (:mod:`omniproof.simulation.bench`) and seconds per proof
-(:mod:`omniproof.proofs.bench`)."""
+"""``omniproof bench``: how fast the Sec. 4 simulation (eq. 1, 6, 15 under RK4) runs, the plain numpy way
+and the fast numba kernel side by side (:mod:`omniproof.simulation.bench`); or, with ``--proofs``, seconds
+per z3 proof (:mod:`omniproof.proofs.bench`).  A benchmark prints figures; it asserts nothing about speed.
+"""
 
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 
-from ..simulation.bench import format_bench, run_bench
+from ..proofs.bench import run_proof_bench
+from ..simulation.bench import PLAIN_DT, format_bench, run_bench
+from .modes import ModeOptions
 
-__all__ = ["add_cli"]
+__all__ = ["add_cli", "GLOSSARY"]
+
+_SIMULATION, _PROOFS = "the simulation benchmark", "--proofs"
+_OPTIONS = ModeOptions("bench")
+#: The library's defaults, shown in the help and used when an option is not given (one source).
+_SIM = {k: v.default for k, v in inspect.signature(run_bench).parameters.items()}
+_PRF = {k: v.default for k, v in inspect.signature(run_proof_bench).parameters.items()}
+
+_DESCRIPTION = (
+    "Time the Sec. 4 simulation (N robots with random initial poses tracking the Sec. 4 reference under "
+    "the derived law (15), V = 2, d = 0.7, classical RK4) in four ways, and measure how accurate each "
+    "is. With --proofs, time every z3 proof instead. The figures depend on the machine and its load; "
+    "nothing is asserted about speed."
+)
+
+#: What every word of ``bench --help`` and of its output means.
+GLOSSARY = (
+    "the four ways (rows of the output):\n"
+    f"  plain         the project's numpy simulator (omniproof.simulation.closed_loop.simulate), as verify and\n"
+    f"                the notebooks use it: the law evaluated by numpy for all robots at once, RK4 with a\n"
+    f"                fixed step of {PLAIN_DT * 1e3:g} ms, recording loads, gains and V at every step\n"
+    "  plain_bare    'bare' numpy: the same law and RK4 with no recording at all, the fastest plain numpy way\n"
+    "                (skip it with --no-bare)\n"
+    f"  fast_same_dt  the fast numba kernel (omniproof.simulation.fastsim) at the plain step of {PLAIN_DT * 1e3:g} ms\n"
+    "                and without refinement: the same trajectories as plain (to about 1e-14), only faster\n"
+    "  fast          the fast numba kernel at the step --dt, with kink refinement\n"
+    "\n"
+    "words:\n"
+    "  kink               a point where the law is not smooth: |x|, sign(x) and eta(|x|) change slope where\n"
+    "                     an error or an input crosses zero; a RK4 step across a kink loses accuracy\n"
+    "  kink refinement    a step that crosses a kink is redone as --refine equal substeps\n"
+    "  tight reference    the same trajectories solved far more accurately (casadi's CVODES integrator with\n"
+    "                     tolerances 1e-13; without casadi, RK4 with a step of 1e-5 s), taken as the truth\n"
+    "  worst pose error   the largest of |x - x*|, |y - y*|, |theta - theta*| over the robots compared and\n"
+    "                     a 10 ms time grid, where * is the tight reference\n"
+    "  subset             the first --subset robots: only they are compared with the tight reference,\n"
+    "                     which is slow\n"
+    "  accuracy horizon   the simulated seconds over which the fast ways' subset is also compared (longer\n"
+    "                     than --horizon: the errors of a long run show there)\n"
+    "  robot-steps per second    robots x RK4 steps / wall-clock seconds: speed at equal step size\n"
+    "  robot-seconds per second  robots x simulated seconds / wall-clock seconds: speed when the steps differ;\n"
+    "                     the speedup is its ratio, fast over plain\n"
+    "  numba compile      the fast kernel is compiled (or loaded from numba's cache) once first; that time\n"
+    "                     is reported apart and not counted\n"
+    "\n"
+    "--proofs: every z3 obligation of omniproof (the Sec. 3.2 chain, the k_t bound (13)-(14), the\n"
+    "construction (15), derived and as printed) is proved --repeat times, each time in a fresh solver;\n"
+    "the figure is the median solver time in seconds.\n"
+    "\n"
+    "exit codes: 0 done, 2 bad input, 130 interrupted"
+)
 
 
 def _cmd(args: argparse.Namespace) -> int:
+    mode = _PROOFS if args.proofs else _SIMULATION
+    _OPTIONS.check(args, mode)
     if args.proofs:
-        from ..proofs.bench import format_proof_bench, run_proof_bench
+        from ..proofs.bench import format_proof_bench
 
-        pb = run_proof_bench(args.repeat)
+        pb = run_proof_bench(_PRF["repeat"] if args.repeat is None else args.repeat)
         print(json.dumps(pb.to_dict(), indent=2) if args.json else format_proof_bench(pb))
         return 0
-    res = run_bench(
-        robots=args.robots,
-        dt=args.dt,
-        refine=args.refine,
-        horizon=args.horizon,
-        seed=args.seed,
-        subset=args.subset,
-        accuracy_horizon=args.accuracy_horizon,
-        bare=not args.no_bare,
-        threads=args.threads,
-    )
-    if args.json:
-        print(json.dumps(res.to_dict(), indent=2))
-    else:
-        print(format_bench(res))
+    given = {k: getattr(args, k) for k in _SIM if getattr(args, k, None) is not None}
+    res = run_bench(**(_SIM | given | {"bare": not args.no_bare}))
+    print(json.dumps(res.to_dict(), indent=2) if args.json else format_bench(res))
     return 0
 
 
 def add_cli(sub: argparse._SubParsersAction) -> None:
     """Register the ``bench`` subcommand."""
-    p = sub.add_parser("bench", help="time the plain numpy simulator and the fast kernel side by side (Sec. 4)")
-    p.add_argument("--robots", type=int, default=10_000, help="robots (default 10000)")
-    p.add_argument("--dt", type=float, default=2.5e-3, help="RK4 step of the fast way (default 2.5e-3)")
-    p.add_argument("--refine", type=int, default=16, help="substeps of the fast way at a kink (default 16)")
-    p.add_argument("--horizon", type=float, default=5.0, help="simulated seconds of the timed runs (default 5)")
-    p.add_argument("--accuracy-horizon", type=float, default=60.0, help="fast way's accuracy run (default 60)")
-    p.add_argument("--subset", type=int, default=8, help="robots compared with the tight reference (default 8)")
-    p.add_argument("--seed", type=int, default=2026, help="seed of the random initial poses (default 2026)")
-    p.add_argument("--threads", type=int, default=None, help="numba threads for the fast kernel (default: all)")
-    p.add_argument("--no-bare", action="store_true", help="skip the bare numpy RK4 run")
-    p.add_argument("--json", action="store_true", help="print a JSON object")
-    p.add_argument("--proofs", action="store_true", help="instead: seconds per z3 proof (omniproof.proofs.bench)")
-    p.add_argument("--repeat", type=int, default=3, help="with --proofs: runs per obligation (default 3)")
+    p = sub.add_parser(
+        "bench",
+        help="time the plain numpy simulator and the fast kernel side by side (Sec. 4), or the z3 proofs",
+        description=_DESCRIPTION,
+        epilog=GLOSSARY,
+    )
+    sim = (_SIMULATION,)
+    mode = p.add_argument_group("mode (default: the simulation benchmark)").add_mutually_exclusive_group()
+    mode.add_argument("--proofs", action="store_true", help="instead: seconds per z3 proof, every obligation")
+
+    g = p.add_argument_group("simulation benchmark")
+    add = _OPTIONS.add
+    add(g, sim, "--robots", type=int, metavar="N", shown=_SIM["robots"], help="robots of the timed runs")
+    add(g, sim, "--horizon", type=float, metavar="SECONDS", shown=f"{_SIM['horizon']:g}",
+        help="simulated seconds of the timed runs (a multiple of 10 ms)")  # fmt: skip
+    add(g, sim, "--dt", type=float, metavar="SECONDS", shown=f"{_SIM['dt']:g}",
+        help="RK4 step of the fast way (must divide 10 ms)")  # fmt: skip
+    add(g, sim, "--refine", type=int, metavar="M", shown=_SIM["refine"],
+        help="substeps of the fast way for a step that crosses a kink (1 to 1024; 1: plain RK4)")  # fmt: skip
+    add(g, sim, "--subset", type=int, metavar="K", shown=_SIM["subset"],
+        help="robots compared with the tight reference (1 to 16)")  # fmt: skip
+    add(g, sim, "--accuracy-horizon", type=float, metavar="SECONDS", shown=f"{_SIM['accuracy_horizon']:g}",
+        help="simulated seconds of the fast ways' accuracy runs on the subset")  # fmt: skip
+    add(g, sim, "--seed", type=int, shown=_SIM["seed"],
+        help="seed of the random initial poses (x, y uniform in [-1, 1] m, theta in [-pi, pi])")  # fmt: skip
+    add(g, sim, "--threads", type=int, metavar="T", shown="all cores numba sees",
+        help="numba threads of the fast kernel")  # fmt: skip
+    add(g, sim, "--no-bare", action="store_true", help="skip the plain_bare run")
+
+    q = p.add_argument_group("--proofs")
+    add(q, (_PROOFS,), "--repeat", type=int, metavar="R", shown=_PRF["repeat"], help="runs per obligation (median)")
+
+    p.add_argument_group("output").add_argument("--json", action="store_true", help="print a JSON object")
     p.set_defaults(func=_cmd)

@@ -25,7 +25,7 @@ from .montecarlo import (
     draw_case,
 )
 
-__all__ = ["KtProbe", "kt_probe"]
+__all__ = ["KtProbe", "kt_probe", "default_probe_samples", "default_probe_horizon"]
 
 
 @dataclass(frozen=True)
@@ -97,6 +97,16 @@ class KtProbe:
         return lines
 
 
+def default_probe_samples() -> int:
+    """Probe size: 2000 trajectories (fast mode: 120)."""
+    return config.pick(2000, 120)
+
+
+def default_probe_horizon() -> float:
+    """Probe horizon in seconds: 20 (fast mode: 10)."""
+    return config.pick(20.0, 10.0)
+
+
 def kt_probe(
     samples: int | None = None,
     seed: int = 0,
@@ -113,8 +123,8 @@ def kt_probe(
     protects the initial transient, where the errors, and hence the k_t term of B, are largest
     (``V(t) <= V(0)``).  All factors of one eta combination run in one simulator call.
     """
-    samples = config.pick(2000, 120) if samples is None else _check_int("samples", samples, 1)
-    horizon = config.pick(20.0, 10.0) if horizon is None else horizon
+    samples = default_probe_samples() if samples is None else _check_int("samples", samples, 1)
+    horizon = default_probe_horizon() if horizon is None else horizon
     dt, horizon = _check_dt_horizon(dt, horizon)
     seed = _check_int("seed", seed, 0)
     variant = check_choice("variant", variant, VARIANTS)

@@ -1,8 +1,8 @@
 """Layer 0, utilities: input validation, the fast-mode switch, progress bars.
 
 Holds :mod:`~omniproof.util.validate` (the ValueError messages that name parameter, value and allowed
-range), :mod:`~omniproof.util.config` (``OMNIPROOF_FAST``) and :mod:`~omniproof.util.progress` (tqdm on a
-terminal only).
+range), :mod:`~omniproof.util.config` (``OMNIPROOF_FAST``), :mod:`~omniproof.util.progress` (tqdm on a
+terminal only) and :mod:`~omniproof.util.version` (the package version, in one place).
 
 May import: nothing else of omniproof (numpy and the standard library only).
 """

@@ -9,8 +9,10 @@ which sizes it used.
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
+from contextlib import contextmanager
 
-__all__ = ["fast_mode", "set_fast_mode", "pick"]
+__all__ = ["fast_mode", "set_fast_mode", "pick", "forced"]
 
 _override: bool | None = None
 
@@ -31,3 +33,18 @@ def set_fast_mode(on: bool | None) -> None:
 def pick(full, fast):
     """Return ``fast`` in fast mode, else ``full`` (for sample counts and horizons)."""
     return fast if fast_mode() else full
+
+
+@contextmanager
+def forced(on: bool) -> Iterator[None]:
+    """Within the block, fast mode is ``on`` whatever was set before; the previous setting is restored after.
+
+    Used to read both sizes of a default, e.g. for help texts: ``with forced(False): n = default_samples()``.
+    """
+    global _override
+    prev = _override
+    _override = bool(on)
+    try:
+        yield
+    finally:
+        _override = prev
