@@ -113,6 +113,9 @@ class WheelLimit:
     limits: np.ndarray
     name: str = "custom"
     pinv: np.ndarray = field(init=False, repr=False)
+    _cols: np.ndarray = field(init=False, repr=False, compare=False)
+    _pcols: np.ndarray = field(init=False, repr=False, compare=False)
+    _Vt: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         A = check_finite_array("matrix", self.matrix)
@@ -145,6 +148,10 @@ class WheelLimit:
         object.__setattr__(self, "matrix", A)
         object.__setattr__(self, "limits", V)
         object.__setattr__(self, "pinv", P)
+        # column layouts for the elementwise products below: (3, n, N) and (n, 3, N)
+        object.__setattr__(self, "_cols", np.ascontiguousarray(np.transpose(A, (2, 1, 0))))
+        object.__setattr__(self, "_pcols", np.ascontiguousarray(np.transpose(P, (2, 1, 0))))
+        object.__setattr__(self, "_Vt", np.ascontiguousarray(V.T))
 
     @classmethod
     def paper(cls, V, d) -> WheelLimit:
@@ -174,24 +181,28 @@ class WheelLimit:
         return int(self.matrix.shape[1])
 
     def wheels(self, u: np.ndarray) -> np.ndarray:
-        """``w = A u`` for twists ``u`` of shape ``(3, N)``; returns ``(n, N)`` (fixed summation order)."""
-        A = self.matrix
-        return np.stack([A[:, i, 0] * u[0] + A[:, i, 1] * u[1] + A[:, i, 2] * u[2] for i in range(A.shape[1])])
+        """``w = A u`` for twists ``u`` of shape ``(3, ..., N)``; returns ``(n, ..., N)``.
+
+        Elementwise products summed in a fixed order, so a robot's result does not depend on the batch.
+        """
+        c = self._cols
+        if u.ndim == 2:
+            return c[0] * u[0] + c[1] * u[1] + c[2] * u[2]
+        shape = (c.shape[1],) + (1,) * (u.ndim - 2) + (c.shape[2],)
+        return c[0].reshape(shape) * u[0] + c[1].reshape(shape) * u[1] + c[2].reshape(shape) * u[2]
 
     def twist(self, w: np.ndarray) -> np.ndarray:
-        """Least-squares twist ``A^+ w`` of wheel speeds ``w`` (shape ``(n, N)``); returns ``(3, N)``."""
-        P = self.pinv
-        out = []
-        for j in range(3):
-            acc = P[:, j, 0] * w[0]
-            for i in range(1, P.shape[2]):
-                acc = acc + P[:, j, i] * w[i]
-            out.append(acc)
-        return np.stack(out)
+        """Least-squares twist ``A^+ w`` of wheel speeds ``w`` (shape ``(n, ..., N)``); returns ``(3, ..., N)``."""
+        p = self._pcols
+        shape = (3,) + (1,) * (w.ndim - 2) + (p.shape[2],)
+        acc = p[0].reshape(shape) * w[0]
+        for i in range(1, p.shape[0]):
+            acc = acc + p[i].reshape(shape) * w[i]
+        return acc
 
     def wheel_load(self, w: np.ndarray) -> np.ndarray:
         """``max_i |w_i| / V_i`` for wheel speeds of shape ``(n, N)``: <= 1 inside the limit."""
-        return np.max(np.abs(w) / self.limits.T, axis=0)
+        return np.max(np.abs(w) / self._Vt, axis=0)
 
     def load(self, u: np.ndarray) -> np.ndarray:
         """``max_i |a_i . u| / V_i`` for twists of shape ``(3, N)`` (on the paper's robot: the load of eq. 3)."""
@@ -258,7 +269,7 @@ def clip_wheels(u: np.ndarray, limit: WheelLimit) -> LawOutput:
     residual ``||A A^+ w - w||_2``.
     """
     w = limit.wheels(u)
-    V = limit.limits.T
+    V = limit._Vt
     wc = np.clip(w, -V, V)
     tw = limit.twist(wc)
     res = np.sqrt(np.sum((limit.wheels(tw) - wc) ** 2, axis=0))

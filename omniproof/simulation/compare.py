@@ -7,8 +7,8 @@ control period ``h`` with a zero-order hold (:func:`omniproof.simulation.sampled
 the scenarios of :mod:`omniproof.simulation.scenarios`, on the paper's robot (``A = W(d)`` of eq. 2,
 ``V_i = V``) or the three-wheel kiwi base (:func:`omniproof.model.baselines.kiwi_wheel_matrix`, radius d).
 
-Constant gains: the whole sweep :data:`GAINS` runs (one gain for all three errors, 11 log-spaced values
-from 0.5 to 50, and 4 mixed ``k_x = k_y != k_theta``); k_t by the paper's rule (eq. 14, the case's k_t).
+Constant gains: the whole sweep :data:`GAINS` runs (one gain for all three errors, 14 log-spaced values
+from 0.5 to 200, and 4 mixed ``k_x = k_y != k_theta``); k_t by the paper's rule (eq. 14, the case's k_t).
 The best admissible gain (:func:`best_gain`) is the one with the smallest mean IAE among the gains that
 converge in every run and never exceed the limit; ties go to the smaller gain.  Nothing is picked by hand.
 
@@ -61,6 +61,8 @@ __all__ = [
     "default_nmpc_samples",
     "limit_for",
     "gain_label",
+    "TIMING_CALLS",
+    "run_traces",
 ]
 
 LAWS = ("derived", "printed", "eq9-clip", "eq9-scale", "nmpc")
@@ -69,8 +71,8 @@ BASES = ("paper", "kiwi")
 PERIODS = (1e-3, 5e-3, 1e-2, 2e-2, 5e-2, 1e-1)
 #: The period of the main comparison (s): 100 Hz.
 DEFAULT_PERIOD = 1e-2
-#: One gain for all three errors: 0.5 * 10^(0.2 i), i = 0..10 (0.5 to 50, log-spaced).
-SINGLE_GAINS = tuple(float(f"{0.5 * 10 ** (0.2 * i):.4g}") for i in range(11))
+#: One gain for all three errors: 0.5 * 10^(0.2 i), i = 0..13 (0.5 to 200, log-spaced; 4 sig. digits).
+SINGLE_GAINS = tuple(float(f"{0.5 * 10 ** (0.2 * i):.4g}") for i in range(14))
 #: Mixed choices ``(k_x = k_y, k_theta)``.
 MIXED_GAINS = ((0.5, 5.0), (5.0, 0.5), (2.0, 20.0), (20.0, 2.0))
 #: The sweep: ``(k_x, k_y, k_theta)`` triples.
@@ -109,9 +111,8 @@ def limit_for(cases: Sequence[Case], base: str) -> WheelLimit:
 
 
 def _batch_reference(cases: Sequence[Case]) -> SinusoidReference:
-    return SinusoidReference(
-        *(np.concatenate([getattr(c.reference, a) for c in cases], axis=1) for a in ("amplitude", "frequency", "phase", "offset"))
-    )
+    names = ("amplitude", "frequency", "phase", "offset")
+    return SinusoidReference(*(np.concatenate([getattr(c.reference, a) for c in cases], axis=1) for a in names))
 
 
 def _json(x: float) -> float | None:
@@ -124,8 +125,11 @@ class Row:
     """One law, gain, scenario, period, noise, lag and base, over its runs (see the module docstring).
 
     ``gain`` is ``(k_x, k_y, k_theta)`` or None; times in s, loads ``max_i |w_i| / V_i``, IAE in m s
-    (+ rad s).  ``worst`` holds the replay spec and metrics of the worst run; ``extra`` the nmpc solve
-    times (``solve_median``, ``solve_p95``), settings and failures.
+    (+ rad s).  ``seconds_per_step`` is the law's wall time per control step for one robot (median of
+    :data:`TIMING_CALLS` calls on one robot; for nmpc the mean over every solve of the run),
+    ``seconds_per_step_batch`` the batch run's law time divided by samples and robots.  ``worst`` holds
+    the replay spec and metrics of the worst run; ``part`` which study the row belongs to; ``extra``
+    the nmpc solve times (``solve_median``, ``solve_p95``), settings and failures.
     """
 
     law: str
@@ -158,6 +162,8 @@ class Row:
     seconds_per_step: float
     wall_seconds: float
     worst: dict[str, Any]
+    seconds_per_step_batch: float = math.nan
+    part: str = "main"
     extra: dict[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -198,7 +204,9 @@ class Row:
                 "max_lyapunov_increase_rel": _json(self.max_lyapunov_increase_rel),
                 "slip_max": _json(self.slip_max),
                 "slip_mean": _json(self.slip_mean),
+                "seconds_per_step_batch": _json(self.seconds_per_step_batch),
                 "wall_seconds": self.wall_seconds,
+                "part": self.part,
                 "worst": self.worst,
             }
         )
@@ -259,7 +267,25 @@ def _make_law(law: str, cases: Sequence[Case], gains: Sequence, limit: WheelLimi
     return NMPCLaw(reference, limit, period=period)
 
 
-def _simulate(law_name, cases, gains, *, period, noise, lag, seed, base, substeps, desc):
+#: Calls of a law on one robot timed for ``seconds_per_step``.
+TIMING_CALLS = 200
+
+
+def _time_one_robot(law_name: str, case: Case, gain, base: str, period: float) -> float:
+    """Median wall time of one call of the law on one robot (the case's state at t = 0)."""
+    limit = limit_for([case], base)
+    law = _make_law(law_name, [case], [gain], limit, case.reference, period)
+    r = case.reference.evaluate(0.0)
+    args = [np.array([v]) for v in (*case.errors0, r.v_xr[0], r.v_yr[0], r.omega_r[0])]
+    times = []
+    for _ in range(TIMING_CALLS):
+        t0 = time.perf_counter()
+        law(0.0, *args)
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
+def _simulate(law_name, cases, gains, *, period, noise, lag, seed, base, substeps, desc, record_every=None):
     limit = limit_for(cases, base)
     ref = _batch_reference(cases)
     law = _make_law(law_name, cases, gains, limit, ref, period)
@@ -269,7 +295,7 @@ def _simulate(law_name, cases, gains, *, period, noise, lag, seed, base, substep
     n_samples = int(round(T / period))
     res = simulate_sampled(
         ref, pose0, law, kt=kt, h=period, T=T, substeps=substeps, noise=noise, lag=lag, seed=seed,
-        noise_keys=[c.index for c in cases], record_every=n_samples, desc=desc,
+        noise_keys=[c.index for c in cases], record_every=record_every or n_samples, desc=desc,
     )  # fmt: skip
     return res, law
 
@@ -346,6 +372,10 @@ def run_rows(
         )
         wall = time.perf_counter() - t0
         n_case = len(batch) // len(gl)
+        if law == "nmpc":
+            per_step = res.seconds_per_step
+        else:
+            per_step = _time_one_robot(law, batch[0], per_robot[0], base, period)
         extra: dict[str, Any] = {}
         if law == "nmpc":
             extra = {
@@ -404,7 +434,8 @@ def run_rows(
                     max_lyapunov_increase_rel=float(res.max_lyapunov_increase_rel[idx].max()),
                     slip_max=float(res.slip_max[idx].max()),
                     slip_mean=float(res.slip_mean[idx].mean()),
-                    seconds_per_step=res.seconds_per_step,
+                    seconds_per_step=per_step,
+                    seconds_per_step_batch=res.seconds_per_step,
                     wall_seconds=wall / len(gl),
                     worst={"spec": spec, "metrics": _metrics(res, w)},
                     extra=extra,
@@ -453,10 +484,44 @@ def replay(row: Row | dict[str, Any]) -> dict[str, Any]:
         raise ValueError(f"the row's worst spec is missing {', '.join(missing)}")
     case = rebuild_case(spec["scenario"], int(spec["seed"]), int(spec["index"]), float(spec["horizon"]))
     gain = None if spec["gain"] is None else tuple(float(k) for k in spec["gain"])
+    law = check_choice("law", spec["law"], LAWS)
     res, _ = _simulate(
-        check_choice("law", spec["law"], LAWS), [case], [gain], period=float(spec["period"]), noise=float(spec["noise"]),
-        lag=float(spec["lag"]), seed=int(spec["seed"]), base=spec["base"], substeps=int(spec["substeps"]), desc=None,
+        law, [case], [gain], period=float(spec["period"]), noise=float(spec["noise"]), lag=float(spec["lag"]),
+        seed=int(spec["seed"]), base=spec["base"], substeps=int(spec["substeps"]), desc=None,
     )  # fmt: skip
     replayed = _metrics(res, 0)
     stored = d["worst"].get("metrics", {})
     return {"spec": spec, "stored": stored, "replayed": replayed, "reproduces": stored == replayed}
+
+
+def run_traces(
+    runs: Sequence[tuple[str, tuple[float, float, float] | None]],
+    *,
+    scenario: str = "sec4",
+    seed: int = 0,
+    index: int = 0,
+    horizon: float | None = None,
+    period: float = DEFAULT_PERIOD,
+    noise: float = 0.0,
+    lag: float = 0.0,
+    base: str = "paper",
+    record_dt: float | None = None,
+) -> dict[str, SampledResult]:
+    """Errors and loads over time of one case under each ``(law, gain)`` of ``runs`` (for figures).
+
+    Records every sample, or every ``record_dt`` seconds; keys are ``"law"`` or ``"law gain"``.
+    """
+    from .scenarios import default_scenario_horizon
+
+    horizon = default_scenario_horizon(scenario) if horizon is None else horizon
+    case = rebuild_case(scenario, seed, index, horizon)
+    every = 1 if record_dt is None else max(1, int(round(check_positive("record_dt", record_dt) / period)))
+    out = {}
+    for law, gain in runs:
+        law = check_choice("law", law, LAWS)
+        res, _ = _simulate(
+            law, [case], [gain], period=period, noise=noise, lag=lag, seed=seed, base=base,
+            substeps=default_substeps(period), desc=None, record_every=every,
+        )  # fmt: skip
+        out[law if gain is None else f"{law} {gain_label(gain)}"] = res
+    return out

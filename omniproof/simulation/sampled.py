@@ -337,17 +337,23 @@ def simulate_sampled(
         law_seconds += time.perf_counter() - t0
         w_cmd = np.array(np.broadcast_to(out.wheels, (n_w, n)), dtype=float)
         tw = np.array(np.broadcast_to(out.twist, (3, n)), dtype=float)
-        bad = ~(np.all(np.isfinite(w_cmd), axis=0) & np.all(np.isfinite(tw), axis=0))
-        diverged |= bad
-        w_cmd[:, diverged] = 0.0
-        tw[:, diverged] = 0.0
-        load = np.where(bad, np.inf, limit.wheel_load(w_cmd))
+        bad = ~(np.isfinite(w_cmd).all(axis=0) & np.isfinite(tw).all(axis=0))
+        if bad.any():
+            diverged |= bad
+        if diverged.any():
+            w_cmd[:, diverged] = 0.0
+            tw[:, diverged] = 0.0
+        load = limit.wheel_load(w_cmd)
         cmd = np.broadcast_to(out.command, (3, n))
-        cmd_load = np.where(np.all(np.isfinite(cmd), axis=0), limit.load(np.nan_to_num(cmd)), np.inf)
+        cmd_ok = np.isfinite(cmd).all(axis=0)
+        cmd_load = limit.load(cmd) if cmd_ok.all() else np.where(cmd_ok, limit.load(np.where(cmd_ok, cmd, 0.0)), np.inf)
+        if bad.any():
+            load = np.where(bad, np.inf, load)
         np.maximum(max_load, load, out=max_load)
         np.maximum(max_cmd, cmd_load, out=max_cmd)
         over += load > 1.0 + LOAD_TOL
-        res = np.nan_to_num(np.broadcast_to(out.residual, (n,)), nan=np.inf)
+        res = np.broadcast_to(out.residual, (n,))
+        res = np.where(np.isnan(res), np.inf, res)
         np.maximum(slip_max, res, out=slip_max)
         slip_sum += res
         if k % record_every == 0:
@@ -439,6 +445,29 @@ def _hold_rk4(pose: np.ndarray, u_a, u_b, u_c, delta: float, substeps: int) -> n
     """
     n = pose.shape[1]
     S = substeps
+    if S == 1 and u_a is u_b and u_b is u_c:  # one substep, constant twist: the same RK4 formulas, unrolled
+        u = u_a[:, 0]
+        w = u[2]
+        th = pose[2]
+        c1, s1 = np.cos(th), np.sin(th)
+        th2 = th + 0.5 * delta * w
+        c2, s2 = np.cos(th2), np.sin(th2)
+        th4 = th + delta * w
+        c4, s4 = np.cos(th4), np.sin(th4)
+        dx = (delta / 6.0) * (
+            (c1 * u[0] - s1 * u[1])
+            + 2.0 * (c2 * u[0] - s2 * u[1])
+            + 2.0 * (c2 * u[0] - s2 * u[1])
+            + (c4 * u[0] - s4 * u[1])
+        )
+        dy = (delta / 6.0) * (
+            (s1 * u[0] + c1 * u[1])
+            + 2.0 * (s2 * u[0] + c2 * u[1])
+            + 2.0 * (s2 * u[0] + c2 * u[1])
+            + (s4 * u[0] + c4 * u[1])
+        )
+        dth = (delta / 6.0) * (w + 4.0 * w + w)
+        return np.stack([pose[0] + dx, pose[1] + dy, pose[2] + dth])[:, None, :]
     wa, wb, wc = (np.broadcast_to(u[2], (S, n)) for u in (u_a, u_b, u_c))
     dth = (delta / 6.0) * (wa + 4.0 * wb + wc)
     th_all = np.cumsum(np.concatenate([pose[2][None], dth]), axis=0)  # (S + 1, N)

@@ -70,9 +70,9 @@ def default_scenario_samples(scenario: str) -> int:
 
 
 def default_scenario_horizon(scenario: str) -> float:
-    """Horizon in s: sec4 60 (fast 5); montecarlo and hard as the campaign, 60 (fast 30)."""
+    """Horizon in s: sec4 60 (fast 4); montecarlo and hard as the campaign, 60 (fast 30)."""
     scenario = check_choice("scenario", scenario, SCENARIOS)
-    return config.pick(SEC4.T, 5.0) if scenario == "sec4" else default_horizon()
+    return config.pick(SEC4.T, 4.0) if scenario == "sec4" else default_horizon()
 
 
 def _case(index, seed, V, d, eps, alpha, mu, etas, ref, errors, horizon) -> Case:
