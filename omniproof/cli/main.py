@@ -1,4 +1,4 @@
-"""Command line: ``omniproof verify | reproduce | montecarlo | bench``.
+"""Command line: ``omniproof verify | reproduce | montecarlo | bench | compare``.
 
 Every subcommand lives in the module of its idea and registers itself through ``add_cli(sub)``;
 this module only parses and turns bad input into one line on stderr and exit code 2.  Help texts
@@ -27,6 +27,7 @@ _COMMAND_MODULES = (
     "omniproof.cli.reproduce",
     "omniproof.cli.montecarlo",
     "omniproof.cli.bench",
+    "omniproof.cli.compare",
 )
 
 _DESCRIPTION = (

@@ -165,6 +165,8 @@ def run_study(
     horizon: float | None = None,
     base: str = "paper",
     period: float = DEFAULT_PERIOD,
+    noise: float = 0.0,
+    lag: float = 0.0,
     periods: Sequence[float] | None = None,
     noises: Sequence[float] | None = None,
     lags: Sequence[float] | None = None,
@@ -173,13 +175,17 @@ def run_study(
     nmpc_samples: int | None = None,
     nmpc_study_samples: int | None = None,
 ) -> Study:
-    """Run the four parts of the module docstring on ``scenario``; see :class:`Study`."""
+    """Run the four parts of the module docstring on ``scenario``; see :class:`Study`.
+
+    ``noise`` and ``lag`` apply to parts 1 and 2 (0 by default); an empty ``periods``, ``noises`` or
+    ``lags`` leaves that part out.
+    """
     t0 = time.perf_counter()
     scenario = check_choice("scenario", scenario, SCENARIOS)
     laws = tuple(check_choice("laws", law, LAWS) for law in laws)
     period = check_positive("period", period)
     periods = tuple(default_periods() if periods is None else periods)
-    periods = tuple(sorted({check_positive("periods", p) for p in periods} | {period}))
+    periods = tuple(sorted({check_positive("periods", p) for p in periods} | {period})) if periods else (period,)
     noises = tuple(default_noises() if noises is None else noises)
     lags = tuple(default_lags() if lags is None else lags)
     cases = scenario_cases(scenario, samples=samples, seed=seed, horizon=horizon)
@@ -196,6 +202,7 @@ def run_study(
     )
     study_laws = tuple(law for law in laws if law != "nmpc" or n_nmpc_study > 0)
     kw = dict(seed=seed, base=base)
+    kw12 = dict(seed=seed, base=base, noise=noise, lag=lag)
     eq9 = [law for law in laws if law.startswith("eq9")]
     rows: list[Row] = []
 
@@ -205,7 +212,7 @@ def run_study(
         return new
 
     # 1. main: every law, the whole sweep
-    main = add(run_rows(scenario, laws, cases=cases, period=period, gains=gains, nmpc_samples=n_nmpc, **kw), "main")
+    main = add(run_rows(scenario, laws, cases=cases, period=period, gains=gains, nmpc_samples=n_nmpc, **kw12), "main")
     best = {law: (lambda b: None if b is None else b.gain)(best_gain(main, law)) for law in eq9}
     h2h = {r.law: r for r in head_to_head(main, best)}
     fixed = {law: [h2h[law].gain] for law in eq9}  # the best gain, or the best by converged runs if none is admissible
@@ -214,16 +221,18 @@ def run_study(
     period_gains: dict[str, dict[float, tuple | None]] = {law: {period: best[law]} for law in eq9}
     for h in progress([p for p in periods if p != period], desc=f"{scenario} periods"):
         other = [law for law in study_laws if not law.startswith("eq9")]
-        got = run_rows(scenario, other, cases=cases, period=h, nmpc_samples=max(1, n_nmpc_study), **kw) if other else []
+        got = (
+            run_rows(scenario, other, cases=cases, period=h, nmpc_samples=max(1, n_nmpc_study), **kw12) if other else []
+        )
         for law in eq9:
-            sweep = run_rows(scenario, [law], cases=cases[:n_sweep], period=h, gains=gains, **kw)
+            sweep = run_rows(scenario, [law], cases=cases[:n_sweep], period=h, gains=gains, **kw12)
             b = best_gain(sweep, law)
             period_gains[law][h] = None if b is None else b.gain
             g = b.gain if b is not None else head_to_head(sweep, {})[0].gain
             if n_sweep == len(cases):
                 got += [r for r in sweep if r.gain == g]
             else:
-                got += run_rows(scenario, [law], cases=cases, period=h, gains=[g], **kw)
+                got += run_rows(scenario, [law], cases=cases, period=h, gains=[g], **kw12)
         add(got, "period")
     per_rows = [r for r in main if not r.law.startswith("eq9") or r.gain == fixed[r.law][0]] + rows_of(rows, "period")
     safe = {law: largest_safe_period(per_rows, law) for law in study_laws}
@@ -248,6 +257,8 @@ def run_study(
         "periods": list(periods),
         "noises": list(noises),
         "lags": list(lags),
+        "noise": noise,
+        "lag": lag,
         "sweep_samples": n_sweep,
         "nmpc_samples": n_nmpc,
         "nmpc_study_samples": n_nmpc_study,
