@@ -140,7 +140,7 @@ def _cmd(args: argparse.Namespace) -> int:
     if args.report:
         from ..report.writer import write_report
 
-        path = write_report(results, args.report)
+        path = write_report(results, args.report, findings=not args.only)  # findings: whole-registry reports
         if not args.json:
             print(f"report written to {path}")
     code = 0

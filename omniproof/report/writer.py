@@ -70,8 +70,13 @@ def _figures(outdir: Path) -> list[tuple[str, str]]:
     return made
 
 
-def write_report(results: list[ClaimResult], outdir: str | Path) -> Path:
-    """Write ``report.md`` (and its figures) into ``outdir``; return the path of ``report.md``."""
+def write_report(results: list[ClaimResult], outdir: str | Path, *, findings: bool = False) -> Path:
+    """Write ``report.md`` (and its figures) into ``outdir``; return the path of ``report.md``.
+
+    ``findings=True`` appends the section *Findings beyond the paper* (:mod:`omniproof.report.findings`:
+    the law against baselines, at fast-mode sizes, about half a minute); ``verify --report`` asks for it
+    when it reports on every claim (not with ``--only``).
+    """
     out = Path(outdir)
     if out.exists() and not out.is_dir():
         raise ValueError(f"report must be a directory; got the file {str(out)!r}")
@@ -120,6 +125,10 @@ def write_report(results: list[ClaimResult], outdir: str | Path) -> Path:
         lines += ["## Figures", ""]
         for fname, caption in figs:
             lines += [f"![{caption}]({fname})", "", f"*{caption}*", ""]
+    if findings:
+        from .findings import findings_section
+
+        lines += findings_section(out)
     path = out / "report.md"
     path.write_text("\n".join(lines))
     return path

@@ -50,7 +50,8 @@ __all__ = ["NMPCLaw", "NMPCFailure", "NMPCSettings", "DEFAULTS", "build_solver"]
 class NMPCSettings:
     """Horizon, prediction step and weights of the NMPC (see the module docstring).
 
-    ``step=None`` means ``delta = max(h, min_step)``.
+    ``step=None`` means ``delta = max(h, min_step)``; ``ipopt`` holds extra IPOPT options as
+    ``(name, value)`` pairs (none by default; the tests use ``max_iter`` to force failures).
     """
 
     horizon: int = 20
@@ -59,6 +60,7 @@ class NMPCSettings:
     Q: tuple[float, float, float] = (1.0, 1.0, 1.0)
     R: tuple[float, float, float] = (0.01, 0.01, 0.01)
     P: tuple[float, float, float] = (10.0, 10.0, 10.0)
+    ipopt: tuple[tuple[str, Any], ...] = ()
 
     def delta(self, h: float) -> float:
         """Prediction step after the first interval, for control period ``h``."""
@@ -155,7 +157,8 @@ def build_solver(n_wheels: int, settings: NMPCSettings = DEFAULTS):
         J += dl * (ca.mtimes([x.T, Q, x]) + ca.mtimes([du.T, R, du]))
     J += ca.mtimes([X[:, N].T, P, X[:, N]])
     opti.minimize(J)
-    opti.solver("ipopt", {"print_time": False, "error_on_fail": False, "expand": True}, {"print_level": 0, "sb": "yes"})
+    ipopt = {"print_level": 0, "sb": "yes", **dict(settings.ipopt)}
+    opti.solver("ipopt", {"print_time": False, "error_on_fail": False, "expand": True}, ipopt)
     return opti.to_function("omniproof_nmpc", [e0, ref, A, Vl, dts, X, U], [U[:, 0], X, U])
 
 
