@@ -200,3 +200,30 @@ def test_cli_bad_input_is_one_line_exit_2(argv, needle, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert needle in err and err.count("\n") == 1
+
+
+def test_report_section_is_beyond_the_paper_and_its_worst_runs_replay(tmp_path):
+    """verify --report's findings section (tiny sizes here): labelled as no paper claim, seeds stated, worst
+    runs that replay exactly from the lines it prints; the claim registry holds no comparison."""
+    from omniproof.claims import registry
+    from omniproof.report.findings import SECTION_TITLE, findings_section
+
+    sec4 = dict(laws=("derived", "eq9-scale"), horizon=1.0, periods=(0.01,), noises=(), lags=(), gains=[(20.0,) * 3])
+    lines = findings_section(tmp_path, sec4=sec4, montecarlo=False)
+    text = "\n".join(lines)
+    assert lines[0] == f"## {SECTION_TITLE}" and "Not a paper claim" in text and "seed 2026" in text
+    start = lines.index("```") + 1
+    worst = [json.loads(line) for line in lines[start : lines.index("```", start)]]
+    assert [w["worst"]["spec"]["law"] for w in worst] == ["derived", "eq9-scale"]
+    assert all(replay(w)["reproduces"] for w in worst)
+    assert not [cid for cid in registry() if "compare" in cid or "baseline" in cid]
+
+
+def test_import_omniproof_stays_light():
+    """casadi is imported by the NMPC only, not with the comparison modules."""
+    import subprocess
+    import sys
+
+    code = "import sys, omniproof.simulation.compare, omniproof.cli.compare; print('casadi' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
