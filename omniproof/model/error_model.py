@@ -15,6 +15,16 @@ Differentiating (6) along the robot kinematics (1) and the reference kinematics 
 :func:`derive_error_dynamics` performs that derivation in sympy and returns it next to (7) as printed
 (claim ``eq7``); :func:`tracking_errors` and :func:`error_dynamics` are the vectorised numpy forms, and
 :func:`integrate_errors` integrates (7) with a fixed-step RK4 (no scipy).
+
+Heading wrap (an option, off by default): eq. (6) takes ``theta_e = theta_r - theta`` as it is, so headings that
+differ by a full turn give ``|theta_e| > pi`` and the law (9)/(15) turns the robot the long way round.
+``wrap_heading=True`` (:func:`wrap_angle`) maps theta_e to ``(-pi, pi]``.  What it does to V of eq. (10),
+``V = (x_e^2 + y_e^2 + theta_e^2 / k_t) / 2``: ``theta_e^2`` of the wrapped angle is a continuous function of
+the heading (both sides of the cut give ``pi^2``), but the law switches the sign of its heading terms at
+``theta_e = +-pi`` (``sign(theta_e)``, ``sin(theta_e)``), so V stays non-increasing on each side of the cut
+while the closed loop is discontinuous there (the proof of Sec. 3.1 holds on each side; solutions that meet
+the cut are Filippov solutions, which the paper's argument does not cover).  Since V never increases,
+``theta_e(t)^2 <= 2 k_t V(0)``: a robot reaches the cut only when ``2 k_t V(0) >= pi^2``.
 """
 
 from __future__ import annotations
@@ -40,6 +50,7 @@ __all__ = [
     "derive_error_dynamics",
     "tracking_errors",
     "tracking_errors_core",
+    "wrap_angle",
     "error_dynamics",
     "integrate_errors",
 ]
@@ -195,8 +206,24 @@ class ErrorRates:
     theta_e_dot: np.ndarray
 
 
+def wrap_angle(angle: np.ndarray) -> np.ndarray:
+    """``angle`` wrapped to ``(-pi, pi]``: ``pi - ((pi - angle) mod 2 pi)`` (so ``-pi`` maps to ``pi``).
+
+    Example (issue 8): ``theta_r - theta = (-pi + 0.05) - (pi - 0.05) = -2 pi + 0.1`` wraps to ``0.1``.
+    """
+    a = np.asarray(angle, dtype=float)
+    return np.pi - np.mod(np.pi - a, 2.0 * np.pi)
+
+
 def tracking_errors(
-    x: np.ndarray, y: np.ndarray, theta: np.ndarray, x_r: np.ndarray, y_r: np.ndarray, theta_r: np.ndarray
+    x: np.ndarray,
+    y: np.ndarray,
+    theta: np.ndarray,
+    x_r: np.ndarray,
+    y_r: np.ndarray,
+    theta_r: np.ndarray,
+    *,
+    wrap_heading: bool = False,
 ) -> TrackingErrors:
     """Eq. (6): ``x_e = cos(theta)(x_r - x) + sin(theta)(y_r - y)``,
     ``y_e = -sin(theta)(x_r - x) + cos(theta)(y_r - y)``, ``theta_e = theta_r - theta``.
@@ -207,6 +234,9 @@ def tracking_errors(
         Robot pose (finite, broadcastable).
     x_r, y_r, theta_r : array_like
         Reference pose.
+    wrap_heading : bool
+        Wrap theta_e to ``(-pi, pi]`` (:func:`wrap_angle`; default off: eq. 6 as printed).  V of eq. (10) then
+        uses the wrapped angle; the closed loop is discontinuous at ``theta_e = +-pi`` (module docstring).
 
     Returns
     -------
@@ -214,14 +244,15 @@ def tracking_errors(
         Arrays of the broadcast shape.
     """
     x, y, th, xr, yr, thr = _arrays(x=x, y=y, theta=theta, x_r=x_r, y_r=y_r, theta_r=theta_r)
-    return tracking_errors_core(x, y, th, xr, yr, thr)
+    return tracking_errors_core(x, y, th, xr, yr, thr, wrap_heading=bool(wrap_heading))
 
 
-def tracking_errors_core(x, y, theta, x_r, y_r, theta_r) -> TrackingErrors:
+def tracking_errors_core(x, y, theta, x_r, y_r, theta_r, *, wrap_heading: bool = False) -> TrackingErrors:
     """Eq. (6) without validation, for simulators' inner loops (see :func:`tracking_errors`)."""
     c, s = np.cos(theta), np.sin(theta)
     dx, dy = x_r - x, y_r - y
-    return TrackingErrors(c * dx + s * dy, -s * dx + c * dy, theta_r - theta)
+    te = theta_r - theta
+    return TrackingErrors(c * dx + s * dy, -s * dx + c * dy, wrap_angle(te) if wrap_heading else te)
 
 
 def _rates(xe, ye, te, vxr, vyr, wr, vx, vy, w):
