@@ -16,20 +16,36 @@ The package is layered; a layer imports only the layers above it in this list (a
 The names below are the public helpers, importable as ``import omniproof as op; op.control(...)``.
 """
 
+from .model.base import OmniBase
 from .model.constraints import ReferenceCheck, check_reference, octahedron_load, require_reference
 from .model.controller import ControlResult, control, control_eq9, sinc
-from .model.error_model import TrackingErrors, error_dynamics, tracking_errors
+from .model.error_model import TrackingErrors, error_dynamics, tracking_errors, wrap_angle
 from .model.eta import ETAS, check_eta, get_eta
 from .model.gains import kt_alpha_inside, kt_closed_form, kt_from_bound, lyapunov
 from .model.kinematics import body_to_world, octahedron_vertices, rotation, wheel_matrix, wheel_speeds
 from .model.paper import SEC4
-from .model.references import SinusoidReference, check_feasible, random_reference, sec4_reference
+from .model.references import (
+    CallableReference,
+    Reference,
+    SinusoidReference,
+    SplineReference,
+    check_feasible,
+    check_reference_condition,
+    random_reference,
+    sec4_reference,
+)
 from .simulation.closed_loop import SimResult, initial_errors, kt_sec4, simulate
 from .util.config import fast_mode, set_fast_mode
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "OmniBase",
+    "Reference",
+    "CallableReference",
+    "SplineReference",
+    "check_reference_condition",
+    "wrap_angle",
     "SEC4",
     "SimResult",
     "SinusoidReference",

@@ -159,7 +159,7 @@ def test_deterministic():
         (dict(variant="other"), "variant must be one of"),
         (dict(eta="sigmoid"), "eta1 must be one of"),
         (dict(eps=1.0), "eps must satisfy 0 < eps < 1"),
-        (dict(reference="sec4"), "reference must be a SinusoidReference"),
+        (dict(reference="sec4"), r"reference must be a reference \(SinusoidReference"),
     ],
 )
 def test_validation(kwargs, match):

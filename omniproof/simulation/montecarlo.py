@@ -445,6 +445,7 @@ def _simulate_batch(cases: Sequence[Case], record_every: int | None = None) -> t
         T=c0.horizon,
         record_every=record_every,
         tol=CONV_TOL,
+        outside="record",  # B outside P is recorded (a load violation), never raised: the k_t probe needs it
     )
     lyap0 = sim.lyapunov[0]
     final = np.abs(sim.final_errors).max(axis=0)
