@@ -243,3 +243,24 @@ def test_write_expected_into_a_missing_directory_is_bad_input(tmp_path, capsys):
     assert main(["verify", "--only", "eq5", "--write-expected", str(tmp_path / "no" / "v.json")]) == 2
     err = capsys.readouterr().err
     assert "does not exist" in err and err.count("\n") == 1
+
+
+def test_every_command_of_the_readme_parses():
+    """README "Other commands" and "Use in your CI": each `omniproof ...` line is accepted by today's parser
+    (parsed only, nothing runs), so the documented invocations keep working."""
+    import re
+    import shlex
+
+    readme = (ROOT / "README.md").read_text()
+    cmds = re.findall(r"^python3 tasks\.py (?:run|verify) ?(.*)$", readme, re.M)
+    verify = re.findall(r"^python3 tasks\.py verify ?(.*)$", readme, re.M)
+    argvs = [shlex.split(c.split("#")[0].split(">")[0]) for c in cmds]
+    argvs = [["verify", *a] if c in verify else a for a, c in zip(argvs, cmds, strict=True)]
+    argvs += [shlex.split(c)[1:] for c in re.findall(r"^\s*- run: (omniproof .*)$", readme, re.M)]
+    assert len(argvs) >= 12 and ["montecarlo", "--kt-probe", "--json"] in argvs
+    parser = build_parser()
+    for argv in argvs:
+        if argv == ["--version"]:
+            continue
+        args = parser.parse_args(argv)
+        assert callable(args.func), argv
