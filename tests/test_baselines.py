@@ -13,10 +13,10 @@ from omniproof.model.baselines import (
     WheelLimit,
     clip_wheels,
     eq9_twist,
-    kiwi_wheel_matrix,
     paper_wheel_matrix,
     scale_wheels,
 )
+from omniproof.model.base import OmniBase
 from omniproof.model.constraints import octahedron_load
 from omniproof.model.controller import control, control_eq9
 from omniproof.model.kinematics import wheel_speeds
@@ -46,7 +46,10 @@ def test_paper_load_is_the_octahedron_load_of_eq3():
     np.testing.assert_allclose(lim.load(u), octahedron_load(u[0], u[1], u[2], V=2.0, d=0.7), rtol=1e-14)
 
 
-@pytest.mark.parametrize("A", [paper_wheel_matrix(0.7), kiwi_wheel_matrix(0.3)], ids=["paper", "kiwi"])
+KIWI = OmniBase.kiwi(0.3, 1.0)
+
+
+@pytest.mark.parametrize("A", [paper_wheel_matrix(0.7), KIWI.matrix], ids=["paper", "kiwi"])
 def test_clip_keeps_every_wheel_and_realises_the_least_squares_twist(A):
     lim = WheelLimit(A, 1.5)
     u = _twists()
@@ -65,7 +68,7 @@ def test_clip_slips_on_the_paper_robot_but_never_on_a_square_base():
     """Four wheels, 3 DOF: clipped speeds leave range(A) (slip); three wheels: A is invertible, no slip."""
     u = _twists()
     paper = clip_wheels(u, WheelLimit(paper_wheel_matrix(0.7), 1.0))
-    kiwi = clip_wheels(u, WheelLimit(kiwi_wheel_matrix(0.3), 1.0))
+    kiwi = clip_wheels(u, WheelLimit.from_bases(KIWI))
     assert paper.residual.max() > 0.1
     assert kiwi.residual.max() < 1e-12
 
@@ -140,3 +143,18 @@ def test_constant_gain_law_rejects_nonpositive_gains():
         ConstantGainLaw("clip", kx=0.0, ky=1.0, k_theta=1.0, kt=0.1, limit=WheelLimit.paper(2.0, 0.7))
     with pytest.raises(ValueError, match="limiter must be one of"):
         ConstantGainLaw("saturate", kx=1.0, ky=1.0, k_theta=1.0, kt=0.1, limit=WheelLimit.paper(2.0, 0.7))
+
+
+def test_base_construction_on_mecanum_is_the_derived_law_and_keeps_the_kiwi_limit():
+    """omnibase: on OmniBase.mecanum(lx, ly, V) the ray-cast construction equals derived (15) with d = lx + ly;
+    on the kiwi base its inputs stay inside that base's P."""
+    from omniproof.model.baselines import BaseConstructionLaw
+
+    e = RNG.normal(scale=0.5, size=(3, 60))
+    r = RNG.uniform(-0.2, 0.2, size=(3, 60))
+    mec = BaseConstructionLaw(OmniBase.mecanum(0.35, 0.35, 2.0), kt=1e-3)(0.0, *e, *r)
+    ref = ConstructionLaw("derived", V=2.0, d=0.7, kt=1e-3)(0.0, *e, *r)
+    np.testing.assert_allclose(mec.command, ref.command, atol=1e-12)
+    kiwi = BaseConstructionLaw([OmniBase.kiwi(0.4, 2.0)] * 60, kt=1e-3, eta2="exp")
+    out = kiwi(0.0, *e, *(0.3 * r))
+    assert kiwi.limit.wheel_load(out.wheels).max() <= 1.0 + 1e-12

@@ -144,13 +144,15 @@ def test_a_failed_solve_is_recorded_with_its_fallback():
     assert res.max_load[0] <= 1.0
 
 
-def test_the_kiwi_base_runs_the_baselines_under_its_own_limit():
-    rows = run_rows("sec4", ["eq9-clip", "eq9-scale"], horizon=2.0, base="kiwi", gains=[(20.0, 20.0, 20.0)])
+def test_the_kiwi_base_runs_every_law_but_printed_under_its_own_limit():
+    """OmniBase.kiwi(d, V) for Sec. 4: the construction by ray casting, the baselines and (a few steps) the NMPC."""
+    rows = run_rows("sec4", ["derived", "eq9-clip", "eq9-scale"], horizon=2.0, base="kiwi", gains=[(20.0,) * 3])
+    rows += run_rows("sec4", ["nmpc"], horizon=0.1, period=0.05, base="kiwi")
     for r in rows:
-        assert r.base == "kiwi" and r.max_load <= 1.0 + 1e-12
+        assert r.base == "kiwi" and r.max_load <= 1.0 + 1e-12 and r.steps_over_limit == 0, r.law
     assert {r.law: r for r in rows}["eq9-clip"].slip_max < 1e-9  # three wheels, A invertible: no slip
-    with pytest.raises(ValueError, match="needs omniproof.OmniBase"):
-        run_rows("sec4", ["derived"], horizon=2.0, base="kiwi")
+    with pytest.raises(ValueError, match="paper's robot only"):
+        run_rows("sec4", ["printed"], horizon=2.0, base="kiwi")
 
 
 def test_study_parts_gains_per_period_safe_periods_and_figures(tmp_path):

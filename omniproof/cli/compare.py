@@ -70,8 +70,9 @@ _EPILOG = (
 
 
 def laws_for(base: str) -> tuple[str, ...]:
-    """Default laws on ``base``: all of them on the paper's robot; without (15) elsewhere (it needs OmniBase)."""
-    return LAWS if base == "paper" else tuple(law for law in LAWS if law not in ("derived", "printed"))
+    """Default laws on ``base``: all of them on the paper's robot; all but ``printed`` (the paper's robot only)
+    elsewhere."""
+    return LAWS if base == "paper" else tuple(law for law in LAWS if law != "printed")
 
 
 def _mode(args: argparse.Namespace) -> str:
@@ -215,7 +216,7 @@ def add_cli(sub: argparse._SubParsersAction) -> None:
     _OPTIONS.add(g, run, "--scenario", choices=SCENARIOS, help="the set-ups (default: sec4)")
     _OPTIONS.add(
         g, run, "--laws", nargs="+", choices=LAWS, metavar="LAW",
-        help=f"laws to run, among {' '.join(LAWS)} (default: all; on the kiwi base all but derived and printed)",
+        help=f"laws to run, among {' '.join(LAWS)} (default: all; on the kiwi base all but printed)",
     )  # fmt: skip
     _OPTIONS.add(
         g, run, "--period", type=float, metavar="H",
@@ -235,11 +236,13 @@ def add_cli(sub: argparse._SubParsersAction) -> None:
     )  # fmt: skip
     _OPTIONS.add(
         g, run, "--base", choices=BASES,
-        help="the paper's four-wheel robot (eq. 2) or three omni wheels at 120 degrees, radius d (default: paper)",
+        help="the paper's four-wheel robot (eq. 2), or OmniBase.kiwi(d, V): three omni wheels at 120 degrees, radius d "
+        "(default: paper)",
     )  # fmt: skip
     _OPTIONS.add(
         g, run, "--nmpc-samples", type=int, metavar="N",
-        help=f"the NMPC runs on the first N runs (default: {_both(default_nmpc_samples)}; in the --study parts "
+        help="the NMPC, and derived on the kiwi base, run on the first N runs "
+        f"(default: {_both(default_nmpc_samples)}; in the --study parts "
         f"{_both(default_nmpc_study_samples)})",
     )  # fmt: skip
     _OPTIONS.add(g, run, "--fast", action="store_true", help="fast-mode sizes (same code)")

@@ -42,21 +42,23 @@ from typing import Any, Protocol
 import numpy as np
 
 from ..util.validate import check_choice, check_finite_array
+from .base import OmniBase
 from .controller import VARIANTS, _control_core, sinc
 from .eta import ETAS
+from .raycast import _base_core
 
 __all__ = [
     "WheelLimit",
     "LawOutput",
     "Law",
     "ConstructionLaw",
+    "BaseConstructionLaw",
     "ConstantGainLaw",
     "LIMITERS",
     "eq9_twist",
     "clip_wheels",
     "scale_wheels",
     "paper_wheel_matrix",
-    "kiwi_wheel_matrix",
     "MixedEta",
 ]
 
@@ -76,21 +78,6 @@ def paper_wheel_matrix(d) -> np.ndarray:
     rows = [(one, -one, -d), (one, one, d), (one, one, -d), (one, -one, d)]
     out = np.stack([np.stack(r, axis=-1) for r in rows], axis=-2)
     return out
-
-
-def kiwi_wheel_matrix(radius) -> np.ndarray:
-    """Three omni wheels at 0, 120, 240 degrees at distance ``radius`` from the centre, driving tangentially.
-
-    Row ``i``: ``(-sin b_i, cos b_i, radius)`` with ``b_i = 2 pi i / 3`` (Modern Robotics, eq. 13.5 with the
-    rollers at 90 degrees).  The admissible set ``|A u| <= V`` is a parallelepiped (6 facets).  Shape
-    ``(3, 3)`` or ``(N, 3, 3)``.
-    """
-    r = check_finite_array("radius", radius)
-    if np.any(r <= 0):
-        raise ValueError(f"radius must be finite and > 0; got {float(r[r <= 0].ravel()[0])!r}")
-    b = 2.0 * np.pi * np.arange(3) / 3.0
-    rows = [np.stack([np.full_like(r, -np.sin(bi)), np.full_like(r, np.cos(bi)), r], axis=-1) for bi in b]
-    return np.stack(rows, axis=-2)
 
 
 @dataclass(frozen=True)
@@ -163,12 +150,16 @@ class WheelLimit:
         return cls(A, np.repeat(np.broadcast_to(V, (n,))[:, None], 4, axis=1), "paper")
 
     @classmethod
-    def from_base(cls, base: Any, n_robots: int = 1) -> WheelLimit:
-        """From any object with ``matrix`` (``n x 3``) and ``limits`` (``n``) attributes (an ``OmniBase``)."""
-        A = np.asarray(base.matrix, dtype=float)
-        V = np.asarray(base.limits, dtype=float)
-        name = str(getattr(base, "name", "base"))
-        return cls(np.broadcast_to(A, (n_robots,) + A.shape), np.broadcast_to(V, (n_robots,) + V.shape), name)
+    def from_bases(cls, bases: OmniBase | list[OmniBase], name: str | None = None) -> WheelLimit:
+        """From one :class:`omniproof.OmniBase` (shared) or one per robot (same number of wheels)."""
+        bases = [bases] if isinstance(bases, OmniBase) else list(bases)
+        if not bases or not all(isinstance(b, OmniBase) for b in bases):
+            raise ValueError("bases must be an OmniBase or a non-empty list of OmniBase")
+        if len({b.n_wheels for b in bases}) != 1:
+            raise ValueError("bases must all have the same number of wheels")
+        A = np.stack([b.matrix for b in bases])
+        V = np.stack([b.limits for b in bases])
+        return cls(A, V, name or bases[0].name)
 
     @property
     def n_robots(self) -> int:
@@ -369,3 +360,51 @@ class ConstantGainLaw:
         g = self.params
         u = eq9_twist(xe, ye, te, vxr, vyr, wr, kx=g["kx"], ky=g["ky"], k_theta=g["k_theta"], kt=g["kt"])
         return self._f(u, self.limit)
+
+
+class BaseConstructionLaw:
+    """The construction of Sec. 3.2 on any base's polytope P by ray casting (``control(..., base=...)``).
+
+    Parameters
+    ----------
+    bases : OmniBase or list of OmniBase
+        One base shared by every robot, or one per robot (robots with equal bases are evaluated together).
+    kt : float or array of shape (N,)
+        k_t per robot (eq. 13/14 with ``d`` replaced by the base's ``kt_lever``).
+    eta1, eta2, eta3 : str or sequence of str (one name per robot)
+
+    Where B of eq. (11) lies outside P (k_t too large for the errors) the law's input is B itself, outside
+    the limit (``outside="record"`` of :func:`omniproof.model.raycast._base_core`): the sampled simulator
+    counts such samples as over the limit.  Named ``"derived"``: on the paper's mecanum base it equals the
+    derived (15) to rounding.
+    """
+
+    name = "derived"
+
+    def __init__(self, bases, *, kt, eta1="tanh", eta2="tanh", eta3="tanh") -> None:
+        bases = [bases] if isinstance(bases, OmniBase) else list(bases)
+        self.limit = WheelLimit.from_bases(bases)
+        n = self.limit.n_robots
+        kt = np.broadcast_to(np.atleast_1d(check_finite_array("kt", kt)), (n,)).astype(float)
+        if np.any(kt <= 0):
+            raise ValueError(f"kt must be > 0 (allowed range: 0 < kt < inf); got {float(kt[kt <= 0][0])!r}")
+        bases = bases * n if len(bases) == 1 else bases
+        etas = [np.broadcast_to(np.atleast_1d(np.asarray(e, dtype=object)), (n,)) for e in (eta1, eta2, eta3)]
+        groups: dict[tuple, list[int]] = {}
+        for j in range(n):
+            groups.setdefault((bases[j], etas[0][j], etas[1][j], etas[2][j]), []).append(j)
+        self._groups = [(key[0], np.array(idx), tuple(ETAS[e] for e in key[1:])) for key, idx in groups.items()]
+        self._kt = kt
+        self.params = {"bases": [b.to_dict() for b in dict.fromkeys(bases)], "kt": kt, "eta1": etas[0]}
+
+    def __call__(self, t, xe, ye, te, vxr, vyr, wr) -> LawOutput:
+        if len(self._groups) == 1 and self.limit.n_robots == 1:  # one base for a batch of any size
+            base, _, (e1, e2, e3) = self._groups[0]
+            out = _base_core(xe, ye, te, vxr, vyr, wr, base, self._kt[0], e1, e2, e3)
+            u = np.stack(np.broadcast_arrays(out[0], out[1], out[2]))
+            return _consistent(u, self.limit, u)
+        u = np.empty((3, np.size(xe)))
+        for base, idx, (e1, e2, e3) in self._groups:
+            out = _base_core(xe[idx], ye[idx], te[idx], vxr[idx], vyr[idx], wr[idx], base, self._kt[idx], e1, e2, e3)
+            u[0, idx], u[1, idx], u[2, idx] = out[0], out[1], out[2]
+        return _consistent(u, self.limit, u)

@@ -5,7 +5,10 @@ Laws (:data:`LAWS`, :mod:`omniproof.model.baselines`, :mod:`omniproof.simulation
 per-wheel clipping or direction-keeping scaling), ``nmpc`` (casadi Opti + IPOPT).  Every law runs at a
 control period ``h`` with a zero-order hold (:func:`omniproof.simulation.sampled.simulate_sampled`), on
 the scenarios of :mod:`omniproof.simulation.scenarios`, on the paper's robot (``A = W(d)`` of eq. 2,
-``V_i = V``) or the three-wheel kiwi base (:func:`omniproof.model.baselines.kiwi_wheel_matrix`, radius d).
+``V_i = V``) or the three-wheel kiwi base (``omniproof.OmniBase.kiwi(d, V)``: radius d, limit V).  On the
+kiwi base ``derived`` is the construction of Sec. 3.2 on its polytope by ray casting (``control(base=...)``),
+``printed`` does not apply, and k_t follows the paper's rule with ``d`` replaced by the base's lever
+(:func:`kt_for`).
 
 Constant gains: the whole sweep :data:`GAINS` runs (one gain for all three errors, 14 log-spaced values
 from 0.5 to 200, and 4 mixed ``k_x = k_y != k_theta``); k_t by the paper's rule (eq. 14, the case's k_t).
@@ -21,12 +24,14 @@ written as ``null``; ``converged`` (false) says that ``time_to_tol`` was infinit
 counts runs that blew up.  ``worst`` names the run with the latest convergence (or, if some never
 converged, the largest final error), with all it takes to :func:`replay` it alone.
 
-The NMPC solves one problem per robot and sample; it runs on the first ``nmpc_samples`` cases of a
-scenario (:func:`default_nmpc_samples`), stated in each row (``runs``, ``subset``).
+The NMPC solves one problem per robot and sample, and the construction on a non-paper base is evaluated
+per robot (each case has its own base): both run on the first ``nmpc_samples`` cases of a scenario
+(:func:`default_nmpc_samples`), stated in each row (``runs``, ``subset``).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from collections.abc import Sequence
@@ -35,7 +40,9 @@ from typing import Any
 
 import numpy as np
 
-from ..model.baselines import ConstantGainLaw, ConstructionLaw, WheelLimit, kiwi_wheel_matrix
+from ..model.base import OmniBase
+from ..model.baselines import BaseConstructionLaw, ConstantGainLaw, ConstructionLaw, WheelLimit
+from ..model.gains import kt_closed_form
 from ..model.references import SinusoidReference
 from ..util import config
 from ..util.validate import check_choice, check_int, check_positive
@@ -60,6 +67,8 @@ __all__ = [
     "replay",
     "default_nmpc_samples",
     "limit_for",
+    "bases_for",
+    "kt_for",
     "gain_label",
     "TIMING_CALLS",
     "run_traces",
@@ -100,14 +109,37 @@ def gain_label(gain) -> str:
     return f"kx={kx:g},ky={ky:g},kth={kth:g}"
 
 
-def limit_for(cases: Sequence[Case], base: str) -> WheelLimit:
-    """The wheel limit of ``cases`` on ``base``: the paper's W(d) with V, or the kiwi base of radius d with V."""
+def bases_for(cases: Sequence[Case], base: str) -> list[OmniBase] | None:
+    """One :class:`omniproof.OmniBase` per case for a non-paper ``base`` (kiwi: radius d, limit V), else None."""
     base = check_choice("base", base, BASES)
-    V = np.array([c.V for c in cases])
-    d = np.array([c.d for c in cases])
     if base == "paper":
-        return WheelLimit.paper(V, d)
-    return WheelLimit(kiwi_wheel_matrix(d), np.repeat(V[:, None], 3, axis=1), "kiwi")
+        return None
+    return [_kiwi(c.d, c.V) for c in cases]
+
+
+@functools.lru_cache(maxsize=4096)
+def _kiwi(R: float, V: float) -> OmniBase:
+    return OmniBase.kiwi(R, V)
+
+
+def limit_for(cases: Sequence[Case], base: str) -> WheelLimit:
+    """The wheel limit of ``cases`` on ``base``: the paper's W(d) with V (eq. 2, 3), or ``OmniBase.kiwi(d, V)``."""
+    bases = bases_for(cases, base)
+    if bases is None:
+        return WheelLimit.paper(np.array([c.V for c in cases]), np.array([c.d for c in cases]))
+    return WheelLimit.from_bases(bases, base)
+
+
+def kt_for(case: Case, base: str) -> float:
+    """k_t by the paper's rule (eq. 14) on ``base``: the case's k_t on the paper's robot; on another base the
+    closed form with ``d`` replaced by the base's lever ``D`` (``OmniBase.kt_lever``) and the case's eps,
+    alpha, mu (the reference keeps margin eps on the kiwi base too: its load there is at most the
+    octahedron's)."""
+    bases = bases_for([case], base)
+    if bases is None:
+        return case.kt
+    D = float(bases[0].kt_lever())
+    return kt_closed_form(*case.errors0, d=D, eps=case.eps, alpha=case.alpha, mu=case.mu)
 
 
 def _batch_reference(cases: Sequence[Case]) -> SinusoidReference:
@@ -241,27 +273,28 @@ def _worst_index(res: SampledResult, idx: np.ndarray) -> int:
     return int(idx[max(range(len(idx)), key=lambda i: keys[i])])
 
 
-def _make_law(law: str, cases: Sequence[Case], gains: Sequence, limit: WheelLimit, reference, period: float):
+def _make_law(law: str, cases: Sequence[Case], gains: Sequence, limit: WheelLimit, reference, period: float, base):
+    kts = [kt_for(c, base) for c in cases]
+    if law in ("derived", "printed") and limit.name != "paper":
+        if law == "printed":
+            raise ValueError(f"law 'printed' is eq. (15) as printed, for the paper's robot only; not on {base!r}")
+        return BaseConstructionLaw(
+            bases_for(cases, base), kt=kts, eta1=[c.eta1 for c in cases], eta2=[c.eta2 for c in cases],
+            eta3=[c.eta3 for c in cases],
+        )  # fmt: skip
     if law in ("derived", "printed"):
-        if limit.name != "paper":
-            raise ValueError(
-                f"law {law!r} is the construction of eq. (15) on the paper's robot; on the {limit.name!r} base it "
-                "needs omniproof.OmniBase (milestone/omnibase-api)"
-            )
         return ConstructionLaw(
             law,
             V=[c.V for c in cases],
             d=[c.d for c in cases],
-            kt=[c.kt for c in cases],
+            kt=kts,
             eta1=[c.eta1 for c in cases],
             eta2=[c.eta2 for c in cases],
             eta3=[c.eta3 for c in cases],
         )
     if law in ("eq9-clip", "eq9-scale"):
         g = np.asarray(gains, dtype=float)  # (N, 3), one triple per robot
-        return ConstantGainLaw(
-            law.split("-")[1], kx=g[:, 0], ky=g[:, 1], k_theta=g[:, 2], kt=[c.kt for c in cases], limit=limit
-        )
+        return ConstantGainLaw(law.split("-")[1], kx=g[:, 0], ky=g[:, 1], k_theta=g[:, 2], kt=kts, limit=limit)
     from .nmpc import NMPCLaw  # casadi only when the NMPC is used
 
     return NMPCLaw(reference, limit, period=period)
@@ -274,7 +307,7 @@ TIMING_CALLS = 200
 def _time_one_robot(law_name: str, case: Case, gain, base: str, period: float) -> float:
     """Median wall time of one call of the law on one robot (the case's state at t = 0)."""
     limit = limit_for([case], base)
-    law = _make_law(law_name, [case], [gain], limit, case.reference, period)
+    law = _make_law(law_name, [case], [gain], limit, case.reference, period, base)
     r = case.reference.evaluate(0.0)
     args = [np.array([v]) for v in (*case.errors0, r.v_xr[0], r.v_yr[0], r.omega_r[0])]
     times = []
@@ -288,9 +321,9 @@ def _time_one_robot(law_name: str, case: Case, gain, base: str, period: float) -
 def _simulate(law_name, cases, gains, *, period, noise, lag, seed, base, substeps, desc, record_every=None):
     limit = limit_for(cases, base)
     ref = _batch_reference(cases)
-    law = _make_law(law_name, cases, gains, limit, ref, period)
+    law = _make_law(law_name, cases, gains, limit, ref, period, base)
     pose0 = np.array([c.pose0 for c in cases], dtype=float)
-    kt = np.array([c.kt for c in cases])
+    kt = np.array([kt_for(c, base) for c in cases])
     T = cases[0].horizon
     n_samples = int(round(T / period))
     res = simulate_sampled(
@@ -363,7 +396,8 @@ def run_rows(
             per_robot = [g for g in gl for _ in cases]
         else:
             gl = [None]
-            batch = cases[: min(nmpc_n, len(cases))] if law == "nmpc" else cases
+            looped = law == "nmpc" or (law == "derived" and base != "paper")  # one solve or base group per robot
+            batch = cases[: min(nmpc_n, len(cases))] if looped else cases
             per_robot = [None] * len(batch)
         desc = f"{progress_desc or scenario} {law}"
         t0 = time.perf_counter()
@@ -418,7 +452,7 @@ def run_rows(
                     horizon=float(batch[0].horizon),
                     substeps=sub,
                     runs=n_case,
-                    subset=law == "nmpc" and n_case < len(cases),
+                    subset=n_case < len(cases),
                     max_load=float(res.max_load[idx].max()),
                     max_command_load=float(res.max_command_load[idx].max()),
                     steps_over_limit=int(res.steps_over_limit[idx].sum()),
