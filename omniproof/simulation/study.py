@@ -10,18 +10,22 @@
    hold).  The eq9 gain is chosen again at each period, by the same criterion, from the sweep run on
    the first ``sweep_samples`` cases (all of them for small scenarios), then run on every case; the
    largest safe period of each law (:func:`~omniproof.simulation.compare.largest_safe_period`, from
-   the list: every run converges and keeps the limit at it and at every smaller period);
-3. ``noise``: every law at the main period with pose noise sigma in :data:`~omniproof.simulation.compare.NOISES`;
-4. ``lag``: every law at the main period with a first-order motor lag tau in :data:`~omniproof.simulation.compare.LAGS`.
+   the list: every run converges and keeps the limit at it and at every smaller period); then (part
+   ``refine``) a bisection on ``T/h`` between each law's largest safe period and the next listed one;
+3. ``noise``: every law at the main period with pose noise sigma in
+   :data:`~omniproof.simulation.compare.NOISES`;
+4. ``lag``: every law at the main period with a first-order motor lag tau in
+   :data:`~omniproof.simulation.compare.LAGS`.
 
 In 3 and 4 the eq9 laws use their best gain of 1.  The NMPC runs on the first ``nmpc_samples`` cases
 in 1 and on the first ``nmpc_study_samples`` in 2-4 (one IPOPT solve per robot and sample; 0 leaves it
-out of 2-4, as fast mode does).  Noise draws
-come from ``SeedSequence(seed, spawn_key=(case index,))``: every law sees the same noise.
+out of 2-4, as fast mode does).  Noise draws come from ``SeedSequence(seed, spawn_key=(case index,))``:
+every law sees the same noise.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -52,6 +56,7 @@ __all__ = [
     "default_sweep_samples",
     "default_nmpc_study_samples",
     "default_periods",
+    "default_refine",
     "default_noises",
     "default_lags",
     "head_to_head",
@@ -69,6 +74,11 @@ def default_sweep_samples() -> int:
 def default_nmpc_study_samples() -> int:
     """Cases the NMPC runs on in the period, noise and lag studies: 2 (fast mode 0: not run there)."""
     return config.pick(2, 0)
+
+
+def default_refine() -> int:
+    """Bisection steps refining the largest safe period: 4 (fast mode 0)."""
+    return config.pick(4, 0)
 
 
 def default_periods() -> tuple[float, ...]:
@@ -118,6 +128,7 @@ class Study:
     safe_periods: dict[str, float | None]
     settings: dict[str, Any]
     seconds: float = field(default=0.0, compare=False)
+    refined: dict[str, tuple[float, float | None]] = field(default_factory=dict)
 
     def part(self, name: str) -> list[Row]:
         """Rows of ``main``, ``period``, ``noise`` or ``lag``."""
@@ -151,6 +162,7 @@ class Study:
                 for law, d in self.period_gains.items()
             },
             "largest_safe_period": self.safe_periods,
+            "refined_safe_period": {k: list(v) for k, v in self.refined.items()},
             "seconds": self.seconds,
             "rows": [r.to_dict() for r in self.rows],
         }
@@ -174,11 +186,14 @@ def run_study(
     sweep_samples: int | None = None,
     nmpc_samples: int | None = None,
     nmpc_study_samples: int | None = None,
+    refine: int | None = None,
 ) -> Study:
     """Run the four parts of the module docstring on ``scenario``; see :class:`Study`.
 
     ``noise`` and ``lag`` apply to parts 1 and 2 (0 by default); an empty ``periods``, ``noises`` or
-    ``lags`` leaves that part out.
+    ``lags`` leaves that part out.  ``refine`` (default :func:`default_refine`) bisection steps refine the
+    largest safe period of each law but the NMPC between it and the next listed period (rows of part
+    ``refine``; :attr:`Study.refined` holds the bracket ``(safe, failing)``).
     """
     t0 = time.perf_counter()
     scenario = check_choice("scenario", scenario, SCENARIOS)
@@ -236,6 +251,17 @@ def run_study(
         add(got, "period")
     per_rows = [r for r in main if not r.law.startswith("eq9") or r.gain == fixed[r.law][0]] + rows_of(rows, "period")
     safe = {law: largest_safe_period(per_rows, law) for law in study_laws}
+    n_refine = default_refine() if refine is None else check_int("refine", refine, 0)
+    refined = {}
+    for law in (law for law in study_laws if law != "nmpc" and n_refine > 0):
+        h = safe[law]
+        above = [p for p in periods if h is None or p > h]
+        if h is None or not above:
+            continue
+        g = period_gains.get(law, {}).get(h) if law.startswith("eq9") else None
+        got, bracket = _bisect(scenario, law, cases, h, above[0], g, n_refine, kw12)
+        add(got, "refine")
+        refined[law] = bracket
 
     # 3, 4. noise and lag at the main period, eq9 at the best gain
     for part, values in (("noise", noises), ("lag", lags)):
@@ -265,10 +291,31 @@ def run_study(
         "gain_rule": "smallest mean IAE among gains converging in every run with no sample over the limit",
         "safe_period_rule": "largest listed h with every run converged and within the limit at h and every smaller h",
     }
+    settings["refine"] = n_refine
     return Study(
         scenario, seed, len(cases), float(cases[0].horizon), base, period, laws, tuple(rows), best, period_gains,
-        safe, settings, time.perf_counter() - t0,
+        safe, settings, time.perf_counter() - t0, refined,
     )  # fmt: skip
+
+
+def _bisect(scenario, law, cases, h_ok, h_bad, gain, steps, kw) -> tuple[list[Row], tuple[float, float]]:
+    """Bisect on ``n = T/h`` (integers, so that every period divides the horizon) between a period where
+    every run converged within the limit and the next one where some did not; geometric midpoints."""
+    T = cases[0].horizon
+    n_ok, n_bad = round(T / h_ok), round(T / h_bad)
+    rows = []
+    for _ in range(steps):
+        n_mid = round(math.sqrt(n_ok * n_bad))
+        if n_mid in (n_ok, n_bad):
+            break
+        gains = [gain] if gain is not None else GAINS
+        (r,) = run_rows(scenario, [law], cases=cases, period=T / n_mid, gains=gains, **kw)
+        rows.append(r)
+        if r.converged and r.steps_over_limit == 0:
+            n_ok = n_mid
+        else:
+            n_bad = n_mid
+    return rows, (T / n_ok, T / n_bad)
 
 
 def rows_of(rows: Sequence[Row], part: str) -> list[Row]:
@@ -329,6 +376,11 @@ def study_markdown(study: Study, *, timings: bool = True) -> str:
             f"{law} {('%g ms' % (h * 1e3)) if h is not None else 'none'}" for law, h in study.safe_periods.items()
         )
         out.append(f"Largest safe period ({st['safe_period_rule']}): {safe}.")
+        if study.refined:
+            ref = "; ".join(
+                f"{law} safe at {a * 1e3:.4g} ms, not at {b * 1e3:.4g} ms" for law, (a, b) in study.refined.items()
+            )
+            out += ["", f"Refined by bisection on T/h (every run again): {ref}."]
     for part, title in (("noise", "Pose noise"), ("lag", "Motor lag")):
         if study.part(part):
             out += ["", rows_markdown(study.part(part), timings=timings, title=title)]
