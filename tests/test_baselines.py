@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from omniproof.model.base import OmniBase
 from omniproof.model.baselines import (
     ConstantGainLaw,
     ConstructionLaw,
@@ -16,7 +17,6 @@ from omniproof.model.baselines import (
     paper_wheel_matrix,
     scale_wheels,
 )
-from omniproof.model.base import OmniBase
 from omniproof.model.constraints import octahedron_load
 from omniproof.model.controller import control, control_eq9
 from omniproof.model.kinematics import wheel_speeds

@@ -155,9 +155,7 @@ def test_the_kiwi_base_runs_every_law_but_printed_under_its_own_limit():
         run_rows("sec4", ["printed"], horizon=2.0, base="kiwi")
 
 
-def test_study_parts_gains_per_period_safe_periods_and_figures(tmp_path):
-    from omniproof.report.plotting.compare import save_figures
-    from omniproof.simulation.compare import run_traces
+def test_study_parts_gains_per_period_and_safe_periods():
     from omniproof.simulation.study import run_study
 
     st = run_study(
@@ -170,11 +168,6 @@ def test_study_parts_gains_per_period_safe_periods_and_figures(tmp_path):
     for law, h in st.safe_periods.items():
         assert h == largest_safe_period(per, law)
     assert "Head to head" in st.markdown() and "ms (wall)" not in st.markdown(timings=False)
-    traces = run_traces([(r.law, r.gain) for r in st.head_to_head()], horizon=2.0)
-    made = save_figures(st, traces, tmp_path)
-    assert [f for f, _ in made] == ["compare_traces.png", "compare_sweep.png", "compare_period.png",
-                                    "compare_degradation.png"]  # fmt: skip
-    assert all((tmp_path / f).stat().st_size > 10_000 for f, _ in made)
 
 
 def test_cli_json_rows_and_replay(tmp_path, capsys):
@@ -210,9 +203,11 @@ def test_report_section_is_beyond_the_paper_and_its_worst_runs_replay(tmp_path):
     from omniproof.claims import registry
     from omniproof.report.findings import SECTION_TITLE, findings_section
 
-    sec4 = dict(laws=("derived", "eq9-scale"), horizon=1.0, periods=(0.01,), noises=(), lags=(), gains=[(20.0,) * 3])
-    lines = findings_section(tmp_path, sec4=sec4, montecarlo=False)
+    sec4 = dict(laws=("derived", "eq9-scale"), horizon=1.0, periods=(0.01, 0.02), noises=(1e-3,), lags=(0.05,))
+    lines = findings_section(tmp_path, sec4=sec4 | {"gains": [(20.0,) * 3]}, montecarlo=False)
     text = "\n".join(lines)
+    figures = ["compare_traces.png", "compare_sweep.png", "compare_period.png", "compare_degradation.png"]
+    assert all(f"]({f})" in text and (tmp_path / f).stat().st_size > 10_000 for f in figures)
     assert lines[0] == f"## {SECTION_TITLE}" and "Not a paper claim" in text and "seed 2026" in text
     start = lines.index("```") + 1
     worst = [json.loads(line) for line in lines[start : lines.index("```", start)]]
