@@ -417,7 +417,7 @@ def run_rows(
                 "nmpc": law_obj.settings.to_dict(period),
                 "nmpc_description": law_obj.settings.describe(period),
                 "failed_solves": len(law_obj.failures),
-                "failures": [f.to_dict() | {"index": batch[f.robot].index} for f in law_obj.failures[:50]],
+                "failures": [f.to_dict() | {"index": batch[f.robot].index} for f in law_obj.failures],
                 "max_overshoot": law_obj.max_overshoot,
                 "solves": len(law_obj.solve_seconds),
             }

@@ -358,8 +358,11 @@ def study_markdown(study: Study, *, timings: bool = True) -> str:
     out = [
         f"Scenario **{study.scenario}**: {study.samples} run(s), seed {study.seed}, horizon {study.horizon:g} s, "
         f"base {study.base}; main control period {study.period * 1e3:g} ms; RK4 substeps <= 1 ms; "
-        f"tolerance 1e-3. Gain rule: {st['gain_rule']}. The NMPC ran on {st['nmpc_samples']} run(s) in the "
-        f"main part and {st['nmpc_study_samples']} in the others.",
+        f"tolerance 1e-3. Gain rule: {st['gain_rule']}. The NMPC ran on "
+        f"{min(st['nmpc_samples'], study.samples)} run(s) in the main part and "
+        f"{min(st['nmpc_study_samples'], study.samples)} in the others. Under noise, time_to_tol is the last "
+        "time the error entered the tolerance for good: close to the horizon it says the noise floor sits "
+        "near the tolerance, not that the run settled.",
         "",
         rows_markdown(study.head_to_head(), timings=timings, title="Head to head (eq9 at its best gain)"),
         "",
