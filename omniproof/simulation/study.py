@@ -249,6 +249,7 @@ def run_study(
             else:
                 got += run_rows(scenario, [law], cases=cases, period=h, gains=[g], **kw12)
         add(got, "period")
+    period_gains = {law: dict(sorted(d.items())) for law, d in period_gains.items()}
     per_rows = [r for r in main if not r.law.startswith("eq9") or r.gain == fixed[r.law][0]] + rows_of(rows, "period")
     safe = {law: largest_safe_period(per_rows, law) for law in study_laws}
     n_refine = default_refine() if refine is None else check_int("refine", refine, 0)
