@@ -14,7 +14,7 @@ from __future__ import annotations
 import functools
 from dataclasses import replace
 
-from ..simulation.kt_probe import KtProbe, kt_probe
+from ..simulation.kt_probe import PROBE_HORIZON, PROBE_SAMPLES, KtProbe, kt_probe
 from ..simulation.montecarlo import (
     CONV_TOL,
     ETA_COMBOS,
@@ -50,7 +50,7 @@ def campaign(variant: str) -> Campaign:
 
 @functools.cache
 def _probe(fast: bool) -> KtProbe:
-    return kt_probe(config.pick(2000, 120), SEED, variant="derived", horizon=config.pick(20.0, 10.0))
+    return kt_probe(PROBE_SAMPLES.value(), SEED, variant="derived", horizon=PROBE_HORIZON.value())
 
 
 def probe() -> KtProbe:
@@ -243,7 +243,8 @@ for _v in ("derived", "printed"):
     assumptions=(
         "law (15) as derived",
         "k_t = factor x (closed form after eq. (13), eq. 14), factors " + ", ".join(f"{f:g}" for f in PROBE_FACTORS),
-        f"sizes: N = {2000} trajectories (fast mode 120), seed {SEED}, horizon 20 s (fast mode 10 s), RK4 dt 0.01 s",
+        f"sizes: N = {PROBE_SAMPLES.full} trajectories (fast mode {PROBE_SAMPLES.fast}), seed {SEED}, "
+        f"horizon {PROBE_HORIZON.full:g} s (fast mode {PROBE_HORIZON.fast:g} s), RK4 dt 0.01 s",
         "the same random setups as the mc-derived-* claims (first N of them)",
         f"violation: wheel limit (a), load > 1 + {LOAD_TOL:g}, at some RK4 step; B outside: load_B >= 1",
     ),

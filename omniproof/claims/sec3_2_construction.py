@@ -19,6 +19,7 @@ from ..model.eta import check_eta, eta_clip, eta_step
 from ..proofs.construction import all_lemmas, chain_inside, replay_witness, witness, witness_chain
 from ..proofs.smt import ProofResult, obligations_markdown
 from ..simulation.eq15_sampling import LOAD_TOL, inside_sampling
+from ..simulation.eq15_sampling import SAMPLES as INSIDE_SAMPLES
 from ..symbolic.construction import (
     boundary_residuals,
     compare_eq15,
@@ -467,8 +468,7 @@ def check_eq15_inside():
     ),
 )
 def check_eq15_inside_sampling():
-    n = pick(100_000, 20_000)
-    r = inside_sampling(n)
+    r = inside_sampling(INSIDE_SAMPLES.value())
     ok = r.n_outside == 0 and r.n_negative_gain == 0 and r.max_load_B < 1 and r.public_max_diff < 1e-12
     return decide(
         ok,

@@ -15,8 +15,12 @@ import numpy as np
 
 from ..model.controller import control, sinc
 from ..model.eta import ETAS
+from ..util.config import Size, size_note
 
-__all__ = ["InsideSampling", "sample_admissible", "inside_sampling", "LOAD_TOL"]
+__all__ = ["InsideSampling", "sample_admissible", "inside_sampling", "LOAD_TOL", "SAMPLES"]
+
+#: Number of samples of claim ``eq15-inside-sampling`` in full and fast mode.
+SAMPLES = Size("{:,} admissible samples", 100_000, 20_000)
 
 #: Rounding allowance on the load (inputs are computed in float64).
 LOAD_TOL = 1e-12
@@ -88,6 +92,10 @@ class InsideSampling:
     eta_groups: tuple
     n_public_checked: int
     public_max_diff: float
+
+    def size_note(self) -> str:
+        """The number of samples next to the full-mode one (:func:`omniproof.util.config.size_note`)."""
+        return size_note((SAMPLES, self.n))
 
 
 def inside_sampling(n: int = 100_000, seed: int = 20261215) -> InsideSampling:

@@ -25,7 +25,11 @@ from .montecarlo import (
     draw_case,
 )
 
-__all__ = ["KtProbe", "kt_probe"]
+__all__ = ["KtProbe", "kt_probe", "PROBE_SAMPLES", "PROBE_HORIZON"]
+
+#: Size and horizon of the probe in full and fast mode (the defaults of :func:`kt_probe`).
+PROBE_SAMPLES = config.Size("{:,} trajectories", 2000, 120)
+PROBE_HORIZON = config.Size("horizon {:g} s", 20.0, 10.0)
 
 
 @dataclass(frozen=True)
@@ -77,6 +81,10 @@ class KtProbe:
                 out[k] = list(v)
         return out
 
+    def size_note(self) -> str:
+        """The probe's size and horizon next to the full-mode ones (:func:`omniproof.util.config.size_note`)."""
+        return config.size_note((PROBE_SAMPLES, self.samples), (PROBE_HORIZON, self.horizon))
+
     def table_lines(self) -> list[str]:
         """The probe table, rounded."""
         lines = [
@@ -113,8 +121,8 @@ def kt_probe(
     protects the initial transient, where the errors, and hence the k_t term of B, are largest
     (``V(t) <= V(0)``).  All factors of one eta combination run in one simulator call.
     """
-    samples = config.pick(2000, 120) if samples is None else _check_int("samples", samples, 1)
-    horizon = config.pick(20.0, 10.0) if horizon is None else horizon
+    samples = PROBE_SAMPLES.value() if samples is None else _check_int("samples", samples, 1)
+    horizon = PROBE_HORIZON.value() if horizon is None else horizon
     dt, horizon = _check_dt_horizon(dt, horizon)
     seed = _check_int("seed", seed, 0)
     variant = check_choice("variant", variant, VARIANTS)

@@ -68,6 +68,8 @@ __all__ = [
     "CONV_TOL",
     "DT",
     "PROBE_FACTORS",
+    "SAMPLES",
+    "HORIZON",
     "Case",
     "TrajectoryResult",
     "Campaign",
@@ -117,14 +119,19 @@ PROBE_FACTORS = (1.0, 3.0, 10.0, 30.0, 100.0, 1000.0, 10000.0)
 _BATCH = 1024
 
 
+#: Campaign size and horizon in full and fast mode (:func:`default_samples`, :func:`default_horizon`).
+SAMPLES = config.Size("{:,} trajectories", 10_000, 300)
+HORIZON = config.Size("horizon {:g} s", 60.0, 30.0)
+
+
 def default_samples() -> int:
     """Campaign size: 10,000 trajectories (fast mode: 300)."""
-    return config.pick(10_000, 300)
+    return SAMPLES.value()
 
 
 def default_horizon() -> float:
     """Horizon in seconds: 60 (fast mode: 30)."""
-    return config.pick(60.0, 30.0)
+    return HORIZON.value()
 
 
 _check_int = check_int  # the shared validator; replay, kt_probe and montecarlo_cli import it from here
@@ -600,6 +607,10 @@ class Campaign:
     def to_json(self) -> str:
         """:meth:`to_dict` as JSON text (deterministic for a seed)."""
         return json.dumps(self.to_dict(), indent=2)
+
+    def size_note(self) -> str:
+        """The campaign's size and horizon next to the full-mode ones (:func:`omniproof.util.config.size_note`)."""
+        return config.size_note((SAMPLES, self.samples), (HORIZON, self.horizon))
 
     def summary_lines(self) -> list[str]:
         """Human-readable summary, rounded."""

@@ -34,6 +34,7 @@ __all__ = [
     "eta_sensitivity",
     "CONVERGENCE_TOL",
     "LYAPUNOV_RTOL",
+    "STEP",
 ]
 
 #: ``max(|x_e|, |y_e|, |theta_e|)`` at T below this counts as converged (well above the RK4 error floor).
@@ -42,9 +43,13 @@ CONVERGENCE_TOL = 1e-6
 LYAPUNOV_RTOL = 1e-12
 
 
+#: RK4 step of the Sec. 4 run in full and fast mode (:func:`default_dt`).
+STEP = config.Size("RK4 dt = {:g} s", 2e-3, 1e-2)
+
+
 def default_dt() -> float:
     """RK4 step of the Sec. 4 run: 2e-3 s (1e-2 s in fast mode)."""
-    return config.pick(2e-3, 1e-2)
+    return STEP.value()
 
 
 @functools.cache
@@ -110,6 +115,24 @@ class Sec4Summary:
             out[k] = list(v) if isinstance(v, tuple) else v
         return out
 
+    def size_note(self) -> str:
+        """The run's RK4 step next to the full-mode one (:func:`omniproof.util.config.size_note`)."""
+        return config.size_note((STEP, self.dt))
+
+    def summary_lines(self) -> list[str]:
+        """The run in rounded numbers: steps, load of eq. (3), wheel speeds of eq. (2), convergence, V of eq. (10)."""
+        return [
+            f"law (15) {self.variant}, eta = {self.eta}: RK4 dt = {self.dt:g} s, T = {self.T:g} s, "
+            f"{int(round(self.T / self.dt))} steps",
+            f"max octahedron load (every step) = {self.max_load:.4f} at t = {self.max_load_time:.2f} s; "
+            f"inside eq. (3): {self.inside}",
+            f"max wheel speed = {self.max_wheel_speed:.4f} m/s <= V = {SEC4.V:g}: {self.max_wheel_speed <= SEC4.V}",
+            f"errors below {self.tol:g} from t = {self.time_to_tol:.2f} s; max |error| at T <= "
+            f"{CONVERGENCE_TOL:g}: {self.converged}",
+            f"V(0) = {self.lyapunov_0:.2f}; V(t) non-increasing at every step: {self.lyapunov_nonincreasing}",
+            "min gains k_x, k_y, k_theta = " + ", ".join(f"{g:.3f}" for g in self.min_gains),
+        ]
+
 
 def summarize(result: SimResult, robot: int = 0) -> Sec4Summary:
     """Reduce a run to :class:`Sec4Summary` (from the per-step maxima, not only the records)."""
@@ -148,6 +171,10 @@ class EtaSensitivity:
     variant: str
     dt: float
     rows: tuple[Sec4Summary, ...]
+
+    def size_note(self) -> str:
+        """The runs' RK4 step next to the full-mode one (:func:`omniproof.util.config.size_note`)."""
+        return config.size_note((STEP, self.dt))
 
     def table(self) -> str:
         """Rounded table: eta, max load, max wheel speed, time to tolerance, max final error."""
