@@ -84,6 +84,14 @@ def test_accuracy_study_errors_shrink_with_dt():
     assert st.reference_error < 0.01 * min(st.worst_pose_error)
     assert st.error_at(1e-2) == st.worst_pose_error[1]
     assert "fitted order" in st.table()
+    fine, coarse = st.table().splitlines(), st.table(digits=0).splitlines()
+    assert fine[2].split()[:2] == ["1e-02", f"{st.worst_pose_error[1]:.2e}"]
+    assert coarse[2].split() == ["1e-02", f"{st.worst_pose_error[1]:.0e}", f"{st.observed_order[0]:.0f}"]
+    assert "at t" not in coarse[0] and coarse[-1] == (
+        f"fitted order {st.fitted_order:.0f}; cvodes reference trusted to {st.reference_error:.0e}"
+    )
+    with pytest.raises(ValueError, match="digits"):
+        st.table(digits=-1)
 
 
 def test_casadi_is_quiet(capfd):

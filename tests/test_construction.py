@@ -94,3 +94,41 @@ def test_construction_helpers_reject_bad_input():
         construction.reading_b_endpoint_load(omega_B=float("inf"))
     with pytest.raises(ValueError, match="n must be an integer >= 1"):
         chain.sample_load_B(0, seed=1)
+
+
+def test_comparison_table_lists_each_term_with_its_difference_and_max(comparisons):
+    """Notebook 05: no printed term of (15) is the derived one; the table carries each term's numbers."""
+    from omniproof.symbolic.construction import Eq15Comparison
+
+    t = Eq15Comparison(tuple(comparisons.values()))
+    assert not t.any_identical
+    lines = repr(t).splitlines()[1:]
+    assert [ln.split()[0] for ln in lines] == ["v_x", "v_y", "omega", "k_x", "k_y", "k_theta"]
+    for ln, c in zip(lines, t.terms, strict=True):
+        assert ln.split()[1:] == ["False", f"{c.max_abs_difference:.3f}"]
+    rows = t._repr_markdown_().splitlines()[2:]
+    assert len(rows) == 6
+    for row in rows:  # absolute values are \vert inside the math, so each row keeps its four cells
+        assert row.count("|") == 5 and "\\left|" not in row
+
+
+def test_points_table_has_coordinates_and_loads_of_the_construction():
+    """DEFAULT_STATE of the Fig. 2 drawing: M, N, P on the boundary (load 1), E the input of (15)."""
+    from omniproof.report.plotting.construction import DEFAULT_STATE
+    from omniproof.symbolic.construction import construction_points
+
+    pts = construction_points(**DEFAULT_STATE)
+    lines = repr(pts).splitlines()
+    assert [ln.split()[0] for ln in lines[1:]] == ["O", "A", "B", "M", "C", "N", "D", "P", "E"]
+    for ln, (name, p) in zip(lines[1:], pts.as_dict().items(), strict=True):
+        assert ln.split()[1:] == [f"{p[0]:.4f}", f"{p[1]:.4f}", f"{p[2]:.4f}", f"{pts.loads[name]:.4f}"]
+    assert "| M | 1.8516 | 0.1243 | 0.0344 | 1.0000 |" in pts._repr_markdown_()
+
+
+def test_construction_latex_is_one_aligned_block_of_the_six_terms():
+    from omniproof.symbolic.construction import derive_construction
+
+    tex = derive_construction().latex()
+    assert tex.startswith(r"\begin{aligned}") and tex.endswith(r"\end{aligned}")
+    assert tex.count("&=") == 6 and tex.count(r"\\") == 5
+    assert r"k_\theta &= " in tex

@@ -146,6 +146,42 @@ class ChainProof:
     step2_without_vbound: ProofResult
     status: str
 
+    def table(self) -> str:
+        """Plain text: per step the printed relation, its assumptions and each lemma's z3 status; then the
+        conclusion and step 5 with the closed form (no solver seconds)."""
+        lines = []
+        for st in self.steps:
+            lines.append(f"step {st.number} ({st.status}): {st.printed}")
+            lines.append("   assumptions: " + ", ".join(st.assumptions))
+            lines.append("   z3: " + ", ".join(f"{r.name} {r.status}" for r in st.lemmas))
+        lines.append(f"conclusion: {self.conclusion.name} {self.conclusion.status}")
+        lines.append(f"step 5 with k_t by the closed form: {self.step5_eq14.name} {self.step5_eq14.status}")
+        return "\n".join(lines)
+
+    def markdown(self) -> str:
+        """Markdown: a table of the six printed relations (assumptions, z3 lemmas and status), the chained
+        conclusion, step 5 with the closed form, and the assumptions the steps use in words."""
+        from ..util.markdown import md_cell
+
+        rows = ["| step | printed relation (display after eq. 13) | assumptions | z3 lemmas | status |"]
+        rows.append("|---|---|---|---|---|")
+        for st in self.steps:
+            lem = "<br>".join(f"`{r.name}`: {r.status}" for r in st.lemmas)
+            rows.append(
+                f"| {st.number} | {md_cell(st.printed)} | {', '.join(st.assumptions)} | {lem} | **{st.status}** |"
+            )
+        for label, r in (("chained", self.conclusion), ("5, eq. 14", self.step5_eq14)):
+            rows.append(f"| {label} | {md_cell(r.statement)} | | `{r.name}`: {r.status} | **{r.status}** |")
+        used = dict.fromkeys(k for st in self.steps for k in st.assumptions)
+        legend = [f"- `{k}`: {ASSUMPTIONS[k]}" for k in used] + [f"- `eq14`: {ASSUMPTIONS['eq14']}"]
+        return "\n".join(rows) + "\n\nAssumptions:\n\n" + "\n".join(legend)
+
+    def _repr_markdown_(self) -> str:
+        return self.markdown()
+
+    def __repr__(self) -> str:
+        return f"ChainProof(status={self.status!r})\n" + self.table()
+
 
 @dataclass(frozen=True)
 class ChainVariables:

@@ -243,13 +243,19 @@ class AccuracyStudy:
                 return e
         raise ValueError(f"dt must be one of the studied steps {self.dts}; got {dt!r}")
 
-    def table(self) -> str:
-        """Rows ``dt  worst error  at t  order``, rounded."""
-        lines = ["dt        worst pose error   at t [s]   observed order"]
+    def table(self, digits: int = 2) -> str:
+        """Rows ``dt  worst error  at t  order``, errors to ``digits`` decimals of their mantissa, orders to
+        ``digits`` decimals.  ``digits=0`` gives one significant digit and leaves out the time of the worst
+        error (near-ties move it): coarse enough to print the same on any machine."""
+        if not isinstance(digits, int) or digits < 0:
+            raise ValueError(f"digits must be an integer >= 0; got {digits!r}")
+        lines = ["dt        worst pose error   " + ("at t [s]   " if digits else "") + "observed order"]
         for i, (dt, e, tw) in enumerate(zip(self.dts, self.worst_pose_error, self.worst_time, strict=True)):
-            order = f"{self.observed_order[i - 1]:.2f}" if i > 0 else "-"
-            lines.append(f"{dt:<9.0e} {e:<18.2e} {tw:<10.2f} {order}")
-        lines.append(f"fitted order {self.fitted_order:.2f}; cvodes reference trusted to {self.reference_error:.1e}")
+            order = f"{self.observed_order[i - 1]:.{digits}f}" if i > 0 else "-"
+            at = f"{tw:<10.2f} " if digits else ""
+            lines.append(f"{dt:<9.0e} {e:<18.{digits}e} {at}{order}")
+        ref = f"{self.reference_error:.{max(digits - 1, 0)}e}"
+        lines.append(f"fitted order {self.fitted_order:.{digits}f}; cvodes reference trusted to {ref}")
         return "\n".join(lines)
 
 

@@ -40,6 +40,8 @@ __all__ = [
     "Construction",
     "PrintedEq15",
     "TermComparison",
+    "Eq15Comparison",
+    "eq15_comparison",
     "Eq11Check",
     "eq15_symbols",
     "derive_construction",
@@ -131,6 +133,13 @@ class Construction:
     kx: sp.Expr
     ky: sp.Expr
     k_theta: sp.Expr
+
+    def latex(self) -> str:
+        """(15) and the gains as derived: one LaTeX ``aligned`` block of v_x, v_y, omega, k_x, k_y, k_theta."""
+        names = ("v_x", "v_y", r"\omega", "k_x", "k_y", r"k_\theta")
+        exprs = (self.vx, self.vy, self.omega, self.kx, self.ky, self.k_theta)
+        body = r" \\ ".join(f"{n} &= {sp.latex(e)}" for n, e in zip(names, exprs, strict=True))
+        return r"\begin{aligned} " + body + r" \end{aligned}"
 
 
 def _solve_radius(equation_lhs: sp.Expr, r: sp.Symbol, V: sp.Symbol) -> sp.Expr:
@@ -277,6 +286,49 @@ class TermComparison:
         return self.identical and self.max_abs_difference < 1e-9
 
 
+def _latex_in_table(expr: sp.Expr) -> str:
+    """``$latex$`` for a Markdown table cell: ``|`` (absolute values) as ``\\vert`` so the cell is not split."""
+    return "$" + sp.latex(expr).replace("|", r"\vert ") + "$"
+
+
+@dataclass(frozen=True)
+class Eq15Comparison:
+    """The terms of (15) and the gains, derived against printed (:func:`compare_eq15`), as one table."""
+
+    terms: tuple[TermComparison, ...]
+
+    @property
+    def any_identical(self) -> bool:
+        """Some printed term simplifies to the derived one."""
+        return any(c.identical for c in self.terms)
+
+    def table(self) -> str:
+        """Plain text: term, identical, max |derived - printed| at the random points."""
+        lines = [f"{'term':<8} {'identical':<9}  max |derived - printed| at {self.terms[0].n_points} points"]
+        lines += [f"{c.term:<8} {c.identical!s:<9}  {c.max_abs_difference:.3f}" for c in self.terms]
+        return "\n".join(lines)
+
+    def markdown(self) -> str:
+        """Markdown: term, derived - printed (sympy, factored), identical, max difference at the random points."""
+        n, seed = self.terms[0].n_points, self.terms[0].seed
+        rows = [
+            f"| term | derived - printed | simplifies to 0 | max abs. difference ({n} random points, seed {seed}) |",
+            "|---|---|---|---|",
+        ]
+        for c in self.terms:
+            rows.append(
+                f"| ${sp.latex(sp.Symbol(c.term))}$ | {_latex_in_table(c.difference)} | {c.identical} | "
+                f"{c.max_abs_difference:.3f} |"
+            )
+        return "\n".join(rows)
+
+    def _repr_markdown_(self) -> str:
+        return self.markdown()
+
+    def __repr__(self) -> str:
+        return self.table()
+
+
 _ETAS_NUMERIC = (np.tanh, lambda x: x / (1.0 + x), lambda x: -np.expm1(-x))
 
 
@@ -332,6 +384,11 @@ def compare_eq15(seed: int = 20261214, n_points: int = 2000) -> tuple[TermCompar
         witness |= {"derived": float(fa[j]), "printed": float(fb[j])}
         out.append(TermComparison(term, a, b, diff, bool(identical), float(err[j]), witness, n_points, seed))
     return tuple(out)
+
+
+def eq15_comparison(seed: int = 20261214, n_points: int = 2000) -> Eq15Comparison:
+    """:func:`compare_eq15` as an :class:`Eq15Comparison` (a table of the six terms)."""
+    return Eq15Comparison(compare_eq15(seed=seed, n_points=n_points))
 
 
 def boundary_residuals(seed: int = 7, n_points: int = 2000) -> dict[str, object]:
@@ -551,6 +608,26 @@ class ConstructionPoints:
     def as_dict(self) -> dict[str, np.ndarray]:
         """Points by name, in the order of the construction."""
         return {k: getattr(self, k) for k in ("O", "A", "B", "M", "C", "N", "D", "P", "E")}
+
+    def table(self) -> str:
+        """Plain text: each point's coordinates (v_x, v_y, omega) and its load, rounded to 4 decimals."""
+        lines = ["point      v_x      v_y    omega    load"]
+        for name, p in self.as_dict().items():
+            lines.append(f"{name:<5} {p[0]:>8.4f} {p[1]:>8.4f} {p[2]:>8.4f} {self.loads[name]:>7.4f}")
+        return "\n".join(lines)
+
+    def markdown(self) -> str:
+        """Markdown table of the points, their coordinates and loads ``(|v_x| + |v_y| + d|omega|)/V``."""
+        rows = ["| point | $v_x$ | $v_y$ | $\\omega$ | load |", "|---|---|---|---|---|"]
+        for name, p in self.as_dict().items():
+            rows.append(f"| {name} | {p[0]:.4f} | {p[1]:.4f} | {p[2]:.4f} | {self.loads[name]:.4f} |")
+        return "\n".join(rows)
+
+    def _repr_markdown_(self) -> str:
+        return self.markdown()
+
+    def __repr__(self) -> str:
+        return self.table()
 
 
 def construction_points(

@@ -2,7 +2,7 @@
 
 Holds :mod:`~omniproof.util.validate` (the ValueError messages that name parameter, value and allowed
 range), :mod:`~omniproof.util.config` (``OMNIPROOF_FAST``) and :mod:`~omniproof.util.progress` (tqdm on a
-terminal only).
+terminal only) and :mod:`~omniproof.util.markdown` (table cells for the results' ``_repr_markdown_``).
 
 May import: nothing else of omniproof (numpy and the standard library only).
 """
