@@ -11,14 +11,14 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
-from ..util.markdown import md_cell
+from ..util.markdown import Tabular, md_table
 from . import ClaimResult, get_claim, run_claim
 
 __all__ = ["VerdictTable", "verdict_table"]
 
 
-@dataclass(frozen=True)
-class VerdictTable:
+@dataclass(frozen=True, repr=False)
+class VerdictTable(Tabular):
     """The results of running some claims, in the order asked for.
 
     Attributes
@@ -62,19 +62,12 @@ class VerdictTable:
     def markdown(self) -> str:
         """Markdown table: claim, section, verdict (bold), method, the paper's statement (and evidence)."""
         cols = ["claim", "Sec.", "verdict", "method", "statement"] + (["evidence"] if self.evidence else [])
-        rows = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-        for r in self.results:
-            cells = [f"`{r.id}`", r.section, f"**{r.verdict}**", r.method, md_cell(r.statement)]
-            if self.evidence:
-                cells.append(md_cell(r.evidence))
-            rows.append("| " + " | ".join(cells) + " |")
-        return "\n".join(rows)
-
-    def _repr_markdown_(self) -> str:
-        return self.markdown()
-
-    def __repr__(self) -> str:
-        return self.table()
+        rows = [
+            [f"`{r.id}`", r.section, f"**{r.verdict}**", r.method, r.statement]
+            + ([r.evidence] if self.evidence else [])
+            for r in self.results
+        ]
+        return md_table(cols, rows)
 
 
 def verdict_table(ids: Iterable[str] | Mapping[str, str], *, evidence: bool = False) -> VerdictTable:

@@ -161,20 +161,18 @@ class ChainProof:
     def markdown(self) -> str:
         """Markdown: a table of the six printed relations (assumptions, z3 lemmas and status), the chained
         conclusion, step 5 with the closed form, and the assumptions the steps use in words."""
-        from ..util.markdown import md_cell
+        from ..util.markdown import md_table
 
-        rows = ["| step | printed relation (display after eq. 13) | assumptions | z3 lemmas | status |"]
-        rows.append("|---|---|---|---|---|")
+        rows = []
         for st in self.steps:
-            lem = "<br>".join(f"`{r.name}`: {r.status}" for r in st.lemmas)
-            rows.append(
-                f"| {st.number} | {md_cell(st.printed)} | {', '.join(st.assumptions)} | {lem} | **{st.status}** |"
-            )
+            lemmas = "<br>".join(f"`{r.name}`: {r.status}" for r in st.lemmas)
+            rows.append([st.number, st.printed, ", ".join(st.assumptions), lemmas, f"**{st.status}**"])
         for label, r in (("chained", self.conclusion), ("5, eq. 14", self.step5_eq14)):
-            rows.append(f"| {label} | {md_cell(r.statement)} | | `{r.name}`: {r.status} | **{r.status}** |")
+            rows.append([label, r.statement, "", f"`{r.name}`: {r.status}", f"**{r.status}**"])
+        head = ["step", "printed relation (display after eq. 13)", "assumptions", "z3 lemmas", "status"]
         used = dict.fromkeys(k for st in self.steps for k in st.assumptions)
         legend = [f"- `{k}`: {ASSUMPTIONS[k]}" for k in used] + [f"- `eq14`: {ASSUMPTIONS['eq14']}"]
-        return "\n".join(rows) + "\n\nAssumptions:\n\n" + "\n".join(legend)
+        return md_table(head, rows) + "\n\nAssumptions:\n\n" + "\n".join(legend)
 
     def _repr_markdown_(self) -> str:
         return self.markdown()

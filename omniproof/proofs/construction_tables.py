@@ -19,7 +19,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 
-from ..util.markdown import md_cell
+from ..util.markdown import Tabular, md_table
 from .construction import LEMMA_NAMES, Replay, Witness, _split, replay_witness, witness, witness_chain
 from .smt import ProofResult
 
@@ -91,8 +91,8 @@ def _strip_variant(statement: str) -> str:
     return statement.replace("[derived] ", "").replace("[printed] ", "")
 
 
-@dataclass(frozen=True)
-class LemmaTable:
+@dataclass(frozen=True, repr=False)
+class LemmaTable(Tabular):
     """The step lemmas of (15) for the derived and the printed law, each with the sentences it checks.
 
     Attributes
@@ -126,22 +126,15 @@ class LemmaTable:
     def markdown(self) -> str:
         """Markdown: the quoted sentences, then a table of lemma, sentence, statement and both statuses."""
         quotes = [f'- **[{k}]** Sec. {sec}: "{text}"' for k, (sec, text) in SENTENCES.items()]
-        rows = ["| lemma | checks | z3 obligation (derived law) | (15) derived | (15) printed |"]
-        rows.append("|---|---|---|---|---|")
-        for n, keys, stmt, d, p in self.rows():
-            refs = ", ".join(f"[{k}]" for k in keys.split(", "))
-            rows.append(f"| `{n}` | {refs} | {md_cell(stmt)} | {d} | {p} |")
+        head = ["lemma", "checks", "z3 obligation (derived law)", "(15) derived", "(15) printed"]
+        rows = [
+            [f"`{n}`", ", ".join(f"[{k}]" for k in keys.split(", ")), stmt, d, p] for n, keys, stmt, d, p in self.rows()
+        ]
         note = (
             "For the printed law the E step uses eta_2(|theta_e|) and k_theta = eta (P_w - Q_w) (no /theta_e); "
             "the C and D steps use d Q_w in place of d |Q_w|."
         )
-        return "\n".join(quotes) + "\n\n" + "\n".join(rows) + "\n\n" + note
-
-    def _repr_markdown_(self) -> str:
-        return self.markdown()
-
-    def __repr__(self) -> str:
-        return self.table()
+        return "\n".join(quotes) + "\n\n" + md_table(head, rows) + "\n\n" + note
 
 
 def lemma_table(derived: Mapping[str, ProofResult], printed: Mapping[str, ProofResult]) -> LemmaTable:
@@ -160,8 +153,8 @@ def _num(x: float) -> str:
     return f"{x:.6g}"
 
 
-@dataclass(frozen=True)
-class WitnessReport:
+@dataclass(frozen=True, repr=False)
+class WitnessReport(Tabular):
     """A witness of the printed law (or the chain), its z3 model next to the replayed inputs, and the replay.
 
     Attributes
@@ -225,15 +218,8 @@ class WitnessReport:
     def markdown(self) -> str:
         """Markdown: title, the sentence that explains the difference, the side-by-side table, the replay."""
         why = WITNESS_SENTENCE if self.witness.eta == "tanh" else _CLIP_SENTENCE
-        rows = ["| quantity | z3 model (exact) | replay input | why |", "|---|---|---|---|"]
-        rows += [f"| {md_cell(q)} | {md_cell(m)} | {md_cell(r)} | {md_cell(h)} |" for q, m, r, h in self.side_by_side()]
-        return f"**{self.title()}**\n\n{why}\n\n" + "\n".join(rows) + f"\n\n{self.measured_line()}"
-
-    def _repr_markdown_(self) -> str:
-        return self.markdown()
-
-    def __repr__(self) -> str:
-        return self.table()
+        table = md_table(["quantity", "z3 model (exact)", "replay input", "why"], self.side_by_side())
+        return f"**{self.title()}**\n\n{why}\n\n{table}\n\n{self.measured_line()}"
 
 
 def witness_report(

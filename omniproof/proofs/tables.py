@@ -10,14 +10,14 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from ..util.markdown import md_cell
+from ..util.markdown import Tabular, md_table
 from .smt import ProofResult, chain_status
 
 __all__ = ["ProofTable", "proof_table"]
 
 
-@dataclass(frozen=True)
-class ProofTable:
+@dataclass(frozen=True, repr=False)
+class ProofTable(Tabular):
     """Some z3 obligations shown together (plain ``repr`` and Markdown), with their combined status.
 
     Attributes
@@ -50,16 +50,10 @@ class ProofTable:
 
     def markdown(self) -> str:
         """Markdown table: obligation, what it states, z3 status."""
-        rows = [f"**{self.title}**", ""] if self.title else []
-        rows += ["| obligation | statement | z3 |", "|---|---|---|"]
-        rows += [f"| `{r.name}` | {md_cell(r.statement)} | {r.status} |" for r in self.results]
-        return "\n".join(rows)
-
-    def _repr_markdown_(self) -> str:
-        return self.markdown()
-
-    def __repr__(self) -> str:
-        return self.table()
+        title = f"**{self.title}**\n\n" if self.title else ""
+        return title + md_table(
+            ["obligation", "statement", "z3"], [[f"`{r.name}`", r.statement, r.status] for r in self.results]
+        )
 
 
 def proof_table(results: Iterable[ProofResult], title: str = "") -> ProofTable:

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ..util.config import size_note
-from ..util.markdown import md_cell
+from ..util.markdown import Tabular, md_table
 from .montecarlo import (
     CONV_TOL,
     DT,
@@ -41,8 +41,8 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
-class CampaignSettings:
+@dataclass(frozen=True, repr=False)
+class CampaignSettings(Tabular):
     """What a campaign samples and checks: ranges, tolerances, sizes, step and seed."""
 
     seed: int
@@ -54,8 +54,12 @@ class CampaignSettings:
         """The sizes next to the full-mode ones."""
         return size_note((SAMPLES, self.samples), (HORIZON, self.horizon))
 
-    def lines(self) -> list[str]:
+    def table(self) -> str:
         """Plain text: sizes, the ranges one per line, the tolerances."""
+        return "\n".join(self.lines())
+
+    def lines(self) -> list[str]:
+        """:meth:`table` as a list of lines."""
         out = [f"{self.size_note()}; RK4 dt {self.dt:g} s, seed {self.seed}"]
         out += [f"{name:>15}: [{lo:g}, {hi:g}]  {how}" for name, (lo, hi, how) in RANGES.items()]
         out.append(
@@ -66,19 +70,15 @@ class CampaignSettings:
 
     def markdown(self) -> str:
         """Markdown: the sizes line, a table of the ranges, the tolerances."""
-        rows = ["| parameter | range | drawn |", "|---|---|---|"]
-        rows += [f"| `{name}` | [{lo:g}, {hi:g}] | {md_cell(how)} |" for name, (lo, hi, how) in RANGES.items()]
+        ranges = md_table(
+            ["parameter", "range", "drawn"],
+            [[f"`{k}`", f"[{lo:g}, {hi:g}]", how] for k, (lo, hi, how) in RANGES.items()],
+        )
         tol = (
             f"Tolerances: (a) load <= 1 + {LOAD_TOL:g}; (b) a step may raise V by {LYAP_TOL:g} V(0); "
             f"(c) gains >= 0 (tolerance {GAIN_TOL:g}); (d) errors <= {CONV_TOL:g}."
         )
-        return f"{self.size_note()}; RK4 dt {self.dt:g} s, seed {self.seed}.\n\n" + "\n".join(rows) + f"\n\n{tol}"
-
-    def _repr_markdown_(self) -> str:
-        return self.markdown()
-
-    def __repr__(self) -> str:
-        return "\n".join(self.lines())
+        return f"{self.size_note()}; RK4 dt {self.dt:g} s, seed {self.seed}.\n\n{ranges}\n\n{tol}"
 
 
 def campaign_settings(seed: int, *, samples: int | None = None, horizon: float | None = None) -> CampaignSettings:
@@ -105,8 +105,8 @@ _COLUMNS = (
 )
 
 
-@dataclass(frozen=True)
-class CampaignTable:
+@dataclass(frozen=True, repr=False)
+class CampaignTable(Tabular):
     """One row per campaign: the counts and extremes of checks (a)-(d), rounded."""
 
     rows: tuple[dict[str, object], ...]
@@ -127,15 +127,7 @@ class CampaignTable:
 
     def markdown(self) -> str:
         """Markdown table, then the size note."""
-        rows = ["| " + " | ".join(h for h, _, _ in _COLUMNS) + " |", "|" + "---|" * len(_COLUMNS)]
-        rows += ["| " + " | ".join(c) + " |" for c in self.cells()]
-        return "\n".join(rows) + f"\n\n{self.note}"
-
-    def _repr_markdown_(self) -> str:
-        return self.markdown()
-
-    def __repr__(self) -> str:
-        return self.table()
+        return md_table([h for h, _, _ in _COLUMNS], self.cells()) + f"\n\n{self.note}"
 
 
 def campaign_table(campaigns: Sequence[Campaign]) -> CampaignTable:
@@ -165,8 +157,8 @@ class WorstReplay:
         return self.again == self.case.result
 
 
-@dataclass(frozen=True)
-class WorstReplays:
+@dataclass(frozen=True, repr=False)
+class WorstReplays(Tabular):
     """The worst cases of some campaigns, each replayed alone (``omniproof montecarlo --replay '<json>'``)."""
 
     replays: tuple[WorstReplay, ...]
@@ -187,18 +179,10 @@ class WorstReplays:
 
     def markdown(self) -> str:
         """Markdown table of the same."""
-        rows = ["| variant | worst | trajectory | etas | replay reproduces it exactly |", "|---|---|---|---|---|"]
-        rows += [
-            f"| {r.variant} | {r.kind} | {r.case.index} | {'/'.join(r.case.etas)} | {r.reproduces} |"
-            for r in self.replays
-        ]
-        return "\n".join(rows)
-
-    def _repr_markdown_(self) -> str:
-        return self.markdown()
-
-    def __repr__(self) -> str:
-        return self.table()
+        head = ["variant", "worst", "trajectory", "etas", "replay reproduces it exactly"]
+        return md_table(
+            head, [[r.variant, r.kind, r.case.index, "/".join(r.case.etas), r.reproduces] for r in self.replays]
+        )
 
 
 _KINDS = ("load", "lyapunov", "gain", "convergence")

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
+from ..util.markdown import Tabular, md_table
 from ..util.validate import check_int
 
 __all__ = [
@@ -291,8 +292,8 @@ def _latex_in_table(expr: sp.Expr) -> str:
     return "$" + sp.latex(expr).replace("|", r"\vert ") + "$"
 
 
-@dataclass(frozen=True)
-class Eq15Comparison:
+@dataclass(frozen=True, repr=False)
+class Eq15Comparison(Tabular):
     """The terms of (15) and the gains, derived against printed (:func:`compare_eq15`), as one table."""
 
     terms: tuple[TermComparison, ...]
@@ -311,22 +312,17 @@ class Eq15Comparison:
     def markdown(self) -> str:
         """Markdown: term, derived - printed (sympy, factored), identical, max difference at the random points."""
         n, seed = self.terms[0].n_points, self.terms[0].seed
+        head = ["term", "derived - printed", "simplifies to 0", f"max abs. difference ({n} random points, seed {seed})"]
         rows = [
-            f"| term | derived - printed | simplifies to 0 | max abs. difference ({n} random points, seed {seed}) |",
-            "|---|---|---|---|",
+            [
+                f"${sp.latex(sp.Symbol(c.term))}$",
+                _latex_in_table(c.difference),
+                c.identical,
+                f"{c.max_abs_difference:.3f}",
+            ]
+            for c in self.terms
         ]
-        for c in self.terms:
-            rows.append(
-                f"| ${sp.latex(sp.Symbol(c.term))}$ | {_latex_in_table(c.difference)} | {c.identical} | "
-                f"{c.max_abs_difference:.3f} |"
-            )
-        return "\n".join(rows)
-
-    def _repr_markdown_(self) -> str:
-        return self.markdown()
-
-    def __repr__(self) -> str:
-        return self.table()
+        return md_table(head, rows)
 
 
 _ETAS_NUMERIC = (np.tanh, lambda x: x / (1.0 + x), lambda x: -np.expm1(-x))
@@ -586,8 +582,8 @@ def numpy_agreement(variant: str = "derived", *, seed: int = 5, n_points: int = 
     return out
 
 
-@dataclass(frozen=True)
-class ConstructionPoints:
+@dataclass(frozen=True, repr=False)
+class ConstructionPoints(Tabular):
     """The points O, A, B, M, C, N, D, P, E of Sec. 3.2 for one state (numpy arrays of shape (3,)).
 
     ``E = (v_x, v_y, omega)`` is the input of (15) as derived; ``loads`` maps each point to
@@ -618,16 +614,11 @@ class ConstructionPoints:
 
     def markdown(self) -> str:
         """Markdown table of the points, their coordinates and loads ``(|v_x| + |v_y| + d|omega|)/V``."""
-        rows = ["| point | $v_x$ | $v_y$ | $\\omega$ | load |", "|---|---|---|---|---|"]
-        for name, p in self.as_dict().items():
-            rows.append(f"| {name} | {p[0]:.4f} | {p[1]:.4f} | {p[2]:.4f} | {self.loads[name]:.4f} |")
-        return "\n".join(rows)
-
-    def _repr_markdown_(self) -> str:
-        return self.markdown()
-
-    def __repr__(self) -> str:
-        return self.table()
+        rows = [
+            [name, f"{p[0]:.4f}", f"{p[1]:.4f}", f"{p[2]:.4f}", f"{self.loads[name]:.4f}"]
+            for name, p in self.as_dict().items()
+        ]
+        return md_table(["point", "$v_x$", "$v_y$", "$\\omega$", "load"], rows)
 
 
 def construction_points(

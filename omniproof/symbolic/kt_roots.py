@@ -20,6 +20,7 @@ import numpy as np
 
 from ..model import gains
 from ..model.paper import SEC4, sec4_initial_errors
+from ..util.markdown import Tabular, md_table
 from ..util.validate import check_int, check_open_interval
 
 __all__ = ["KtRootGap", "kt_root_gap", "TABLE_ALPHAS"]
@@ -33,8 +34,8 @@ def _roots(e0: tuple[float, float, float], params: dict[str, float], alpha: floa
     return gains.kt_from_bound(*e0, **p), gains.kt_closed_form(*e0, **p)
 
 
-@dataclass(frozen=True)
-class KtRootGap:
+@dataclass(frozen=True, repr=False)
+class KtRootGap(Tabular):
     """Both k_t equations on Sec. 4's data: residuals near the roots, and the roots' gap against alpha.
 
     Attributes
@@ -96,19 +97,11 @@ class KtRootGap:
 
     def markdown(self) -> str:
         """Markdown table of the roots and their gap at a few alphas (Sec. 4's row in bold)."""
-        rows = ["| alpha | k_t by (13) | k_t by the closed form (eq. 14) | (k14 - k13)/k13 |", "|---|---|---|---|"]
+        rows = []
         for a, k13, k14, g in self.table_rows():
             cells = [f"{a:g}", f"{k13:.5e}", f"{k14:.5e}", f"{g:.2f} %"]
-            if a == self.alpha:
-                cells = [f"**{c}**" for c in cells]
-            rows.append("| " + " | ".join(cells) + " |")
-        return "\n".join(rows)
-
-    def _repr_markdown_(self) -> str:
-        return self.markdown()
-
-    def __repr__(self) -> str:
-        return self.table()
+            rows.append([f"**{c}**" for c in cells] if a == self.alpha else cells)
+        return md_table(["alpha", "k_t by (13)", "k_t by the closed form (eq. 14)", "(k14 - k13)/k13"], rows)
 
 
 def kt_root_gap(

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model.error_model import ErrorTrajectory
-from ..util.markdown import md_cell
+from ..util.markdown import Tabular, md_table
 from .lyapunov import CONDITIONS, ConditionCheck, check_conditions, decaying_gain, simulate_eq9
 
 __all__ = ["ConditionRow", "ConditionTable", "condition_table", "DecayingGainDemo", "decaying_gain_demo"]
@@ -35,8 +35,8 @@ class ConditionRow:
     check: ConditionCheck
 
 
-@dataclass(frozen=True)
-class ConditionTable:
+@dataclass(frozen=True, repr=False)
+class ConditionTable(Tabular):
     """The conditions of the Sec. 3.1 argument with what the stated assumptions guarantee."""
 
     rows: tuple[ConditionRow, ...]
@@ -62,23 +62,13 @@ class ConditionTable:
 
     def markdown(self) -> str:
         """Markdown: condition, the paper's words (or "implicit"), what uses it, and both guarantees."""
+        head = ["condition", "the paper says", "needed for", "constant gains", "positive time-varying gains"]
         rows = [
-            "| condition | the paper says | needed for | constant gains | positive time-varying gains |",
-            "|---|---|---|---|---|",
-        ]
-        for r in self.rows:
-            said = f'"{md_cell(r.quote)}"' if r.check.stated else "*implicit*"
-            rows.append(
-                f"| {md_cell(r.text)} | {said} | {md_cell(r.needed_for)} | {r.check.constant_gains} | "
-                f"{r.check.time_varying_gains} |"
-            )
-        return "\n".join(rows)
-
-    def _repr_markdown_(self) -> str:
-        return self.markdown()
-
-    def __repr__(self) -> str:
-        return self.table()
+            [r.text, f'"{r.quote}"' if r.check.stated else "*implicit*", r.needed_for, r.check.constant_gains,
+             r.check.time_varying_gains]
+            for r in self.rows
+        ]  # fmt: skip
+        return md_table(head, rows)
 
 
 def condition_table() -> ConditionTable:
