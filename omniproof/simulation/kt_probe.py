@@ -25,7 +25,7 @@ from .montecarlo import (
     draw_case,
 )
 
-__all__ = ["KtProbe", "kt_probe", "PROBE_SAMPLES", "PROBE_HORIZON"]
+__all__ = ["KtProbe", "kt_probe", "default_probe_samples", "default_probe_horizon", "PROBE_SAMPLES", "PROBE_HORIZON"]
 
 #: Size and horizon of the probe in full and fast mode (the defaults of :func:`kt_probe`).
 PROBE_SAMPLES = config.Size("{:,} trajectories", 2000, 120)
@@ -105,6 +105,16 @@ class KtProbe:
         return lines
 
 
+def default_probe_samples() -> int:
+    """Probe size: 2000 trajectories (fast mode: 120)."""
+    return PROBE_SAMPLES.value()
+
+
+def default_probe_horizon() -> float:
+    """Probe horizon in seconds: 20 (fast mode: 10)."""
+    return PROBE_HORIZON.value()
+
+
 def kt_probe(
     samples: int | None = None,
     seed: int = 0,
@@ -121,8 +131,8 @@ def kt_probe(
     protects the initial transient, where the errors, and hence the k_t term of B, are largest
     (``V(t) <= V(0)``).  All factors of one eta combination run in one simulator call.
     """
-    samples = PROBE_SAMPLES.value() if samples is None else _check_int("samples", samples, 1)
-    horizon = PROBE_HORIZON.value() if horizon is None else horizon
+    samples = default_probe_samples() if samples is None else _check_int("samples", samples, 1)
+    horizon = default_probe_horizon() if horizon is None else horizon
     dt, horizon = _check_dt_horizon(dt, horizon)
     seed = _check_int("seed", seed, 0)
     variant = check_choice("variant", variant, VARIANTS)

@@ -10,9 +10,11 @@ how its numbers compare with the full-mode figures of the README (:func:`size_no
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 
-__all__ = ["fast_mode", "set_fast_mode", "pick", "Size", "size_note"]
+__all__ = ["fast_mode", "set_fast_mode", "pick", "forced", "Size", "size_note"]
 
 _override: bool | None = None
 
@@ -33,6 +35,21 @@ def set_fast_mode(on: bool | None) -> None:
 def pick(full, fast):
     """Return ``fast`` in fast mode, else ``full`` (for sample counts and horizons)."""
     return fast if fast_mode() else full
+
+
+@contextmanager
+def forced(on: bool) -> Iterator[None]:
+    """Within the block, fast mode is ``on`` whatever was set before; the previous setting is restored after.
+
+    Used to read both sizes of a default, e.g. for help texts: ``with forced(False): n = default_samples()``.
+    """
+    global _override
+    prev = _override
+    _override = bool(on)
+    try:
+        yield
+    finally:
+        _override = prev
 
 
 @dataclass(frozen=True)
