@@ -41,6 +41,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from ..util.markdown import Tabular, md_table
 from ..util.validate import check_choice, check_finite_array
 from .base import OmniBase
 from .controller import VARIANTS, _control_core, sinc
@@ -60,6 +61,8 @@ __all__ = [
     "scale_wheels",
     "paper_wheel_matrix",
     "MixedEta",
+    "LimiterComparison",
+    "compare_limiters",
 ]
 
 #: The limiters applied after law (9): per-wheel clipping and direction-keeping scaling.
@@ -408,3 +411,46 @@ class BaseConstructionLaw:
             out = _base_core(xe[idx], ye[idx], te[idx], vxr[idx], vyr[idx], wr[idx], base, self._kt[idx], e1, e2, e3)
             u[0, idx], u[1, idx], u[2, idx] = out[0], out[1], out[2]
         return _consistent(u, self.limit, u)
+
+
+@dataclass(frozen=True, repr=False)
+class LimiterComparison(Tabular):
+    """One command through both limiters (:func:`compare_limiters`): loads, realised twists, slip."""
+
+    command: tuple[float, float, float]
+    command_load: float
+    rows: tuple[tuple[str, float, tuple[float, float, float], float], ...]  # (limiter, wheel load, twist, slip)
+
+    def _cells(self) -> list[list[str]]:
+        return [
+            [
+                name,
+                f"{self.command_load:.3f}",
+                f"{load:.3f}",
+                "(" + ", ".join(f"{v:.3f}" for v in tw) + ")",
+                f"{slip:.3f}",
+            ]
+            for name, load, tw, slip in self.rows
+        ]
+
+    _HEAD = ("limiter", "command load", "wheel load sent", "twist realised (v_x, v_y, omega)", "roller slip [m/s]")
+
+    def table(self) -> str:
+        """Plain text, one line per limiter."""
+        return "\n".join("  ".join(c) for c in [list(self._HEAD), *self._cells()])
+
+    def markdown(self) -> str:
+        """Markdown table."""
+        return md_table(self._HEAD, self._cells())
+
+
+def compare_limiters(u, limit: WheelLimit) -> LimiterComparison:
+    """Send one twist ``u = (v_x, v_y, omega)`` through :func:`clip_wheels` and :func:`scale_wheels` under ``limit``
+    (one robot); the table shows what each does to the wheel speeds and the twist."""
+    u = np.asarray(check_finite_array("u", u), dtype=float).reshape(3, 1)
+    rows = []
+    for name, f in (("clip", clip_wheels), ("scale", scale_wheels)):
+        out = f(u, limit)
+        tw = tuple(float(v) for v in out.twist[:, 0])
+        rows.append((name, float(limit.wheel_load(out.wheels)[0]), tw, float(out.residual[0])))
+    return LimiterComparison(tuple(float(v) for v in u[:, 0]), float(limit.load(u)[0]), tuple(rows))

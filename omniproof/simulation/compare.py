@@ -47,7 +47,7 @@ from ..model.references import SinusoidReference
 from ..util import config
 from ..util.validate import check_choice, check_int, check_positive
 from .montecarlo import Case
-from .sampled import CONV_TOL, SampledResult, default_substeps, simulate_sampled
+from .sampled import CONV_TOL, LOAD_TOL, SampledResult, default_substeps, simulate_sampled
 from .scenarios import SCENARIOS, rebuild_case, scenario_cases
 
 __all__ = [
@@ -72,6 +72,7 @@ __all__ = [
     "gain_label",
     "TIMING_CALLS",
     "run_traces",
+    "within_limit",
 ]
 
 LAWS = ("derived", "printed", "eq9-clip", "eq9-scale", "nmpc")
@@ -476,6 +477,11 @@ def run_rows(
                 )
             )
     return rows
+
+
+def within_limit(rows: Sequence[Row]) -> bool:
+    """True when no sample of any row sent a wheel speed above its limit (load <= 1 + LOAD_TOL)."""
+    return all(r.steps_over_limit == 0 and r.max_load <= 1.0 + LOAD_TOL for r in rows)
 
 
 def best_gain(rows: Sequence[Row], law: str) -> Row | None:

@@ -32,6 +32,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from ..util import config
+from ..util.markdown import Tabular, md_table
 from ..util.progress import progress
 from ..util.validate import check_choice, check_int, check_positive
 from .compare import (
@@ -46,6 +47,7 @@ from .compare import (
     default_nmpc_samples,
     gain_label,
     largest_safe_period,
+    replay,
     run_rows,
 )
 from .scenarios import SCENARIOS, scenario_cases
@@ -63,6 +65,9 @@ __all__ = [
     "rows_of",
     "rows_markdown",
     "study_markdown",
+    "GainChoices",
+    "ReplayCheck",
+    "replay_rows",
 ]
 
 
@@ -141,6 +146,40 @@ class Study:
     def markdown(self, *, timings: bool = True) -> str:
         """Markdown tables of every part (timings as ``x ms (wall)``; ``timings=False`` leaves them out)."""
         return study_markdown(self, timings=timings)
+
+    def size_note(self) -> str:
+        """The sizes this study ran at, with the full-mode ones (:func:`omniproof.util.config.size_note`)."""
+        from .scenarios import default_scenario_horizon, default_scenario_samples
+
+        def both(fn):
+            with config.forced(False):
+                full = fn()
+            with config.forced(True):
+                fast = fn()
+            return full, fast
+
+        sizes = [
+            (config.Size("{:,} run(s)", *both(lambda: default_scenario_samples(self.scenario))), self.samples),
+            (config.Size("horizon {:g} s", *both(lambda: default_scenario_horizon(self.scenario))), self.horizon),
+            (config.Size("{} control periods", *both(lambda: len(default_periods()))), len(self.settings["periods"])),
+            (config.Size("{} noise levels", *both(lambda: len(default_noises()))), len(self.settings["noises"])),
+            (config.Size("{} lags", *both(lambda: len(default_lags()))), len(self.settings["lags"])),
+        ]
+        return f"{self.scenario}, seed {self.seed}: " + config.size_note(*sizes)
+
+    def gains(self) -> GainChoices:
+        """The eq9 gains chosen (main period and each period) and every law's largest safe period."""
+        return GainChoices(self)
+
+    def traces(self):
+        """Errors and loads over time of the first case under each head-to-head law (for :func:`plot_traces`)."""
+        from .compare import run_traces
+
+        h2h = self.head_to_head()
+        return run_traces(
+            [(r.law, r.gain) for r in h2h], scenario=self.scenario, seed=self.seed, horizon=self.horizon,
+            period=self.period, noise=self.settings["noise"], lag=self.settings["lag"], base=self.base,
+        )  # fmt: skip
 
     def _repr_markdown_(self) -> str:
         return study_markdown(self, timings=False)
@@ -399,3 +438,69 @@ def study_markdown(study: Study, *, timings: bool = True) -> str:
                 f"applied {f['fallback']}"
             )
     return "\n".join(out)
+
+
+@dataclass(frozen=True, repr=False)
+class GainChoices(Tabular):
+    """Per law: the gain chosen at the main period and at each period, the largest safe period and its
+    bisection bracket (:meth:`Study.gains`)."""
+
+    study: Study
+
+    def _rows(self) -> list[list[str]]:
+        st = self.study
+        out = []
+        for law in st.laws:
+            per = st.period_gains.get(law, {})
+            chosen = "; ".join(f"{h * 1e3:g} ms: {gain_label(g) if g is not None else 'none'}" for h, g in per.items())
+            h = st.safe_periods.get(law, "not run")
+            safe = h if isinstance(h, str) else ("none" if h is None else f"{h * 1e3:g} ms")
+            ref = st.refined.get(law)
+            bracket = "-" if ref is None else f"safe {ref[0] * 1e3:.4g} ms, not {ref[1] * 1e3:.4g} ms"
+            best = gain_label(st.best[law]) if law in st.best and st.best[law] is not None else "-"
+            out.append([law, best, chosen or "-", safe, bracket])
+        return out
+
+    _HEAD = ("law", "best gain (main period)", "gain chosen at each period", "largest safe period", "bisection")
+
+    def table(self) -> str:
+        """Plain text, one line per law."""
+        return "\n".join(" | ".join(r) for r in [list(self._HEAD), *self._rows()])
+
+    def markdown(self) -> str:
+        """Markdown table."""
+        return md_table(self._HEAD, self._rows())
+
+
+@dataclass(frozen=True, repr=False)
+class ReplayCheck(Tabular):
+    """Worst runs of rows re-run alone (:func:`replay_rows`): does each reproduce its row exactly?"""
+
+    rows: tuple[tuple[str, str, str, int, bool], ...]  # law, gain, scenario, index, reproduces
+
+    @property
+    def all_reproduce(self) -> bool:
+        """True when every replay gave the stored numbers exactly."""
+        return all(r[-1] for r in self.rows)
+
+    _HEAD = ("law", "gain", "scenario", "worst run", "reproduces exactly")
+
+    def _cells(self):
+        return [[law, g, sc, str(i), str(ok)] for law, g, sc, i, ok in self.rows]
+
+    def table(self) -> str:
+        """Plain text."""
+        return "\n".join(" | ".join(r) for r in [list(self._HEAD), *self._cells()])
+
+    def markdown(self) -> str:
+        """Markdown table."""
+        return md_table(self._HEAD, self._cells())
+
+
+def replay_rows(rows: Sequence[Row]) -> ReplayCheck:
+    """:func:`omniproof.simulation.compare.replay` of each row's worst run, from its JSON."""
+    out = []
+    for r in rows:
+        res = replay(r.to_dict())
+        out.append((r.law, gain_label(r.gain), r.scenario, int(r.worst["spec"]["index"]), bool(res["reproduces"])))
+    return ReplayCheck(tuple(out))
