@@ -168,6 +168,12 @@ def test_study_parts_gains_per_period_and_safe_periods():
     for law, h in st.safe_periods.items():
         assert h == largest_safe_period(per, law)
     assert "Head to head" in st.markdown() and "ms (wall)" not in st.markdown(timings=False)
+    assert "(full mode: 1 run(s), horizon 60 s, 6 control periods, 3 noise levels, 3 lags" in st.size_note()
+    gains = st.gains().table().splitlines()
+    assert [line.split(" | ")[0] for line in gains[1:]] == ["derived", "eq9-scale"]
+    assert "10 ms: 20; 100 ms:" in gains[2] and gains[1].split(" | ")[3] == (
+        "none" if st.safe_periods["derived"] is None else f"{st.safe_periods['derived'] * 1e3:g} ms"
+    )
 
 
 def test_cli_json_rows_and_replay(tmp_path, capsys):
@@ -224,3 +230,22 @@ def test_import_omniproof_stays_light():
     code = "import sys, omniproof.simulation.compare, omniproof.cli.compare; print('casadi' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_compare_limiters_shows_slip_for_clipping_only():
+    from omniproof.model.baselines import WheelLimit, compare_limiters
+
+    demo = compare_limiters((3.0, 2.0, 2.5), WheelLimit.paper(2.0, 0.7))
+    (clip, scale) = demo.rows
+    assert demo.command_load == pytest.approx(3.375) and clip[1] <= 1.0 and scale[1] == pytest.approx(1.0)
+    assert clip[3] > 1.0 and scale[3] == 0.0
+    assert "| clip | 3.375 | 1.000 |" in demo.markdown()
+
+
+def test_replay_rows_and_within_limit(sec4_rows):
+    from omniproof.simulation.compare import within_limit
+    from omniproof.simulation.study import replay_rows
+
+    check = replay_rows(sec4_rows[:2])
+    assert check.all_reproduce and len(check.rows) == 2
+    assert within_limit(sec4_rows) and not within_limit([dataclasses.replace(sec4_rows[0], steps_over_limit=1)])
