@@ -162,7 +162,8 @@ def test_study_parts_gains_per_period_and_safe_periods():
         "sec4", laws=("derived", "eq9-scale"), horizon=2.0, periods=(0.01, 0.1), noises=(1e-3,), lags=(0.05,),
         gains=TWO_GAINS,
     )  # fmt: skip
-    assert {r.part for r in st.rows} == {"main", "period", "noise", "lag"}
+    assert {r.part for r in st.rows} == {"main", "period", "noise", "lag", "noise-tuned", "lag-tuned"}
+    assert set(st.tuned["noise"]["eq9-scale"]) == {1e-3} and set(st.tuned["lag"]["eq9-scale"]) == {0.05}
     assert set(st.period_gains["eq9-scale"]) == {0.01, 0.1}
     per = st.head_to_head() + st.part("period")
     for law, h in st.safe_periods.items():

@@ -7,20 +7,23 @@
    (:func:`~omniproof.simulation.compare.best_gain`: smallest mean IAE among the gains that converge in
    every run and keep the limit);
 2. ``period``: every law at each period of :data:`~omniproof.simulation.compare.PERIODS` (zero-order
-   hold).  The eq9 gain is chosen again at each period, by the same criterion, from the sweep run on
-   the first ``sweep_samples`` cases (all of them for small scenarios), then run on every case; the
-   largest safe period of each law (:func:`~omniproof.simulation.compare.largest_safe_period`, from
-   the list: every run converges and keeps the limit at it and at every smaller period); then (part
-   ``refine``) a bisection on ``T/h`` between each law's largest safe period and the next listed one;
+   hold), the eq9 gain chosen again at each period (below); the largest safe period of each law
+   (:func:`~omniproof.simulation.compare.largest_safe_period`, from the list: every run converges and
+   keeps the limit at it and at every smaller period); then (part ``refine``) a bisection on ``T/h``
+   between each law's largest safe period and the next listed one;
 3. ``noise``: every law at the main period with pose noise sigma in
    :data:`~omniproof.simulation.compare.NOISES`;
 4. ``lag``: every law at the main period with a first-order motor lag tau in
    :data:`~omniproof.simulation.compare.LAGS`.
 
-In 3 and 4 the eq9 laws use their best gain of 1.  The NMPC runs on the first ``nmpc_samples`` cases
-in 1 and on the first ``nmpc_study_samples`` in 2-4 (one IPOPT solve per robot and sample; 0 leaves it
-out of 2-4, as fast mode does).  Noise draws come from ``SeedSequence(seed, spawn_key=(case index,))``:
-every law sees the same noise.
+In 3 and 4 the eq9 laws use their best gain of 1, and again (parts ``noise-tuned``, ``lag-tuned``) a gain
+chosen for that noise level or lag.  A gain chosen again (in 2, 3, 4) comes from the sweep on the first
+``sweep_samples`` cases, ranked by mean IAE among the admissible gains there, and is validated on every
+case: candidates run in turn until one is admissible on all (:data:`MAX_VALIDATE`).
+
+The NMPC runs on the first ``nmpc_samples`` cases in 1 and on the first ``nmpc_study_samples`` in 2-4
+(one IPOPT solve per robot and sample; 0 leaves it out of 2-4, as fast mode does).  Noise draws come
+from ``SeedSequence(seed, spawn_key=(case index,))``: every law sees the same noise.
 """
 
 from __future__ import annotations
@@ -68,6 +71,7 @@ __all__ = [
     "GainChoices",
     "ReplayCheck",
     "replay_rows",
+    "MAX_VALIDATE",
 ]
 
 
@@ -134,6 +138,7 @@ class Study:
     settings: dict[str, Any]
     seconds: float = field(default=0.0, compare=False)
     refined: dict[str, tuple[float, float | None]] = field(default_factory=dict)
+    tuned: dict[str, dict[str, dict[float, tuple | None]]] = field(default_factory=dict)
 
     def part(self, name: str) -> list[Row]:
         """Rows of ``main``, ``period``, ``noise`` or ``lag``."""
@@ -202,6 +207,10 @@ class Study:
             },
             "largest_safe_period": self.safe_periods,
             "refined_safe_period": {k: list(v) for k, v in self.refined.items()},
+            "tuned_gains": {
+                part: {law: {f"{v:g}": None if g is None else list(g) for v, g in d.items()} for law, d in laws.items()}
+                for part, laws in self.tuned.items()
+            },
             "seconds": self.seconds,
             "rows": [r.to_dict() for r in self.rows],
         }
@@ -271,22 +280,19 @@ def run_study(
     h2h = {r.law: r for r in head_to_head(main, best)}
     fixed = {law: [h2h[law].gain] for law in eq9}  # the best gain, or the best by converged runs if none is admissible
 
-    # 2. period: the gain chosen again at each period on the first n_sweep cases
+    # 2. period: the gain chosen again at each period (sweep on the first n_sweep cases, validated on all)
     period_gains: dict[str, dict[float, tuple | None]] = {law: {period: best[law]} for law in eq9}
+    choices: dict[str, dict] = {}
     for h in progress([p for p in periods if p != period], desc=f"{scenario} periods"):
         other = [law for law in study_laws if not law.startswith("eq9")]
         got = (
             run_rows(scenario, other, cases=cases, period=h, nmpc_samples=max(1, n_nmpc_study), **kw12) if other else []
         )
         for law in eq9:
-            sweep = run_rows(scenario, [law], cases=cases[:n_sweep], period=h, gains=gains, **kw12)
-            b = best_gain(sweep, law)
-            period_gains[law][h] = None if b is None else b.gain
-            g = b.gain if b is not None else head_to_head(sweep, {})[0].gain
-            if n_sweep == len(cases):
-                got += [r for r in sweep if r.gain == g]
-            else:
-                got += run_rows(scenario, [law], cases=cases, period=h, gains=[g], **kw12)
+            row, info = _choose_gain(scenario, law, cases, n_sweep, gains, dict(kw12, period=h))
+            period_gains[law][h] = row.gain if info["admissible"] else None
+            choices[f"period {h:g} {law}"] = info
+            got.append(row)
         add(got, "period")
     period_gains = {law: dict(sorted(d.items())) for law, d in period_gains.items()}
     per_rows = [r for r in main if not r.law.startswith("eq9") or r.gain == fixed[r.law][0]] + rows_of(rows, "period")
@@ -303,20 +309,21 @@ def run_study(
         add(got, "refine")
         refined[law] = bracket
 
-    # 3, 4. noise and lag at the main period, eq9 at the best gain
+    # 3, 4. noise and lag at the main period: eq9 at the main period's best gain, and at a gain chosen again
+    tuned: dict[str, dict[str, dict[float, tuple | None]]] = {"noise": {}, "lag": {}}
     for part, values in (("noise", noises), ("lag", lags)):
         for v in progress(list(values), desc=f"{scenario} {part}"):
             extra = {"noise": v, **kw} if part == "noise" else {"lag": v, **kw}
             got = run_rows(
-                scenario,
-                study_laws,
-                cases=cases,
-                period=period,
-                gains=fixed,
-                nmpc_samples=max(1, n_nmpc_study),
+                scenario, study_laws, cases=cases, period=period, gains=fixed, nmpc_samples=max(1, n_nmpc_study),
                 **extra,
-            )
+            )  # fmt: skip
             add(got, part)
+            for law in eq9:
+                row, info = _choose_gain(scenario, law, cases, n_sweep, gains, dict(extra, period=period))
+                tuned[part].setdefault(law, {})[v] = row.gain if info["admissible"] else None
+                choices[f"{part} {v:g} {law}"] = info
+                add([row], f"{part}-tuned")
 
     settings = {
         "gains": [list(g) for g in gains],
@@ -329,13 +336,44 @@ def run_study(
         "nmpc_samples": n_nmpc,
         "nmpc_study_samples": n_nmpc_study,
         "gain_rule": "smallest mean IAE among gains converging in every run with no sample over the limit",
+        "gain_rechoice": f"at other periods and under noise or lag: the sweep on the first {n_sweep} cases ranks "
+        "the admissible gains by mean IAE; each in turn runs on every case until one is admissible there too "
+        f"(at most {MAX_VALIDATE}); the table row is that run",
+        "gain_choices": choices,
         "safe_period_rule": "largest listed h with every run converged and within the limit at h and every smaller h",
     }
     settings["refine"] = n_refine
     return Study(
         scenario, seed, len(cases), float(cases[0].horizon), base, period, laws, tuple(rows), best, period_gains,
-        safe, settings, time.perf_counter() - t0, refined,
+        safe, settings, time.perf_counter() - t0, refined, tuned,
     )  # fmt: skip
+
+
+#: At most this many candidate gains (ranked on the sweep subset) are run on every case.
+MAX_VALIDATE = 4
+
+
+def _choose_gain(scenario, law, cases, n_sweep, gains, kw) -> tuple[Row, dict]:
+    """The gain of ``law`` under the conditions ``kw`` (period, noise, lag): sweep on the first ``n_sweep``
+    cases, rank the admissible gains by (mean IAE, gain), run them in turn on every case until one is
+    admissible there too (at most :data:`MAX_VALIDATE`).  Returns its row on every case and what was tried;
+    with no admissible gain, the row of the best by (converged runs, -IAE) and ``admissible=False``."""
+    sweep = run_rows(scenario, [law], cases=cases[:n_sweep], gains=gains, **kw)
+    ok = sorted((r for r in sweep if r.converged and r.steps_over_limit == 0), key=lambda r: (r.iae, sum(r.gain)))
+    fallback = max(sweep, key=lambda r: (r.converged_runs, -r.iae))
+    if n_sweep == len(cases):
+        best = ok[0] if ok else fallback
+        return best, {"tried": [list(best.gain)], "admissible": bool(ok), "subset": n_sweep}
+    tried, last = [], None
+    for cand in ok[:MAX_VALIDATE]:
+        (last,) = run_rows(scenario, [law], cases=cases, gains=[cand.gain], **kw)
+        tried.append(list(cand.gain))
+        if last.converged and last.steps_over_limit == 0:
+            return last, {"tried": tried, "admissible": True, "subset": n_sweep}
+    if last is None:
+        (last,) = run_rows(scenario, [law], cases=cases, gains=[fallback.gain], **kw)
+        tried.append(list(fallback.gain))
+    return last, {"tried": tried, "admissible": False, "subset": n_sweep}
 
 
 def _bisect(scenario, law, cases, h_ok, h_bad, gain, steps, kw) -> tuple[list[Row], tuple[float, float]]:
@@ -426,7 +464,13 @@ def study_markdown(study: Study, *, timings: bool = True) -> str:
             out += ["", f"Refined by bisection on T/h (every run again): {ref}."]
     for part, title in (("noise", "Pose noise"), ("lag", "Motor lag")):
         if study.part(part):
-            out += ["", rows_markdown(study.part(part), timings=timings, title=title)]
+            out += [
+                "",
+                rows_markdown(study.part(part), timings=timings, title=title + " (eq9 at the main-period gain)"),
+            ]
+        if study.part(f"{part}-tuned"):
+            out += ["", rows_markdown(study.part(f"{part}-tuned"), timings=timings,
+                                      title=title + ": eq9 at the gain chosen again for it")]  # fmt: skip
     fails = [(r, f) for r in study.rows if r.law == "nmpc" for f in r.extra.get("failures", [])]
     n_fail = sum(r.extra.get("failed_solves", 0) for r in study.rows if r.law == "nmpc")
     n_solve = sum(r.extra.get("solves", 0) for r in study.rows if r.law == "nmpc")

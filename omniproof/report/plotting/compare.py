@@ -140,18 +140,28 @@ def plot_period(rows: Sequence[Row], *, fig: Figure | None = None) -> Figure:
     return fig
 
 
-def plot_degradation(noise_rows: Sequence[Row], lag_rows: Sequence[Row], *, fig: Figure | None = None) -> Figure:
-    """Largest final error against the pose-noise sigma and against the motor time constant, per law."""
+def plot_degradation(
+    noise_rows: Sequence[Row], lag_rows: Sequence[Row], *, fig: Figure | None = None,
+    noise_tuned: Sequence[Row] = (), lag_tuned: Sequence[Row] = (),
+) -> Figure:  # fmt: skip
+    """Largest final error against the pose-noise sigma and against the motor time constant, per law.
+
+    Solid: the eq9 laws at the main period's gain; dashed (``*_tuned``): at the gain chosen again for each
+    level.
+    """
     fig = _fig(fig, "degradation")
     axes = fig.subplots(1, 2)
-    for ax, rows, attr, label in ((axes[0], noise_rows, "noise", "pose noise sigma [m, rad]"),
-                                  (axes[1], lag_rows, "lag", "motor time constant tau [s]")):  # fmt: skip
-        for law in dict.fromkeys(r.law for r in rows):
-            rs = sorted((r for r in rows if r.law == law), key=lambda r: getattr(r, attr))
-            x = [getattr(r, attr) for r in rs]
-            y = [r.final_error for r in rs]
-            lab = law if rs[0].gain is None else f"{law} {gain_label(rs[0].gain)}"
-            ax.loglog(x, y, color=COLORS.get(law, "C7"), marker="o", ms=4, label=lab)
+    panels = ((axes[0], noise_rows, noise_tuned, "noise", "pose noise sigma [m, rad]"),
+              (axes[1], lag_rows, lag_tuned, "lag", "motor time constant tau [s]"))  # fmt: skip
+    for ax, rows, tuned, attr, label in panels:
+        for style, group in (("-", rows), ("--", tuned)):
+            for law in dict.fromkeys(r.law for r in group):
+                rs = sorted((r for r in group if r.law == law), key=lambda r: getattr(r, attr))
+                x = [getattr(r, attr) for r in rs]
+                y = [r.final_error for r in rs]
+                lab = law if rs[0].gain is None else f"{law} {gain_label(rs[0].gain)}"
+                lab = lab if style == "-" else f"{law} (gain chosen per level)"
+                ax.loglog(x, y, color=COLORS.get(law, "C7"), marker="o", ms=4, ls=style, label=lab)
         ax.axhline(1e-3, color="0.5", lw=0.8, ls=":")
         ax.set_xlabel(label)
         ax.set_ylabel("largest final error")
@@ -183,7 +193,9 @@ def save_figures(study, traces: Mapping[str, SampledResult], outdir) -> list[tup
                       lambda: plot_period(per)))  # fmt: skip
     if study.part("noise") and study.part("lag"):
         items.append(("compare_degradation.png", f"{study.scenario}: degradation under noise and motor lag",
-                      lambda: plot_degradation(study.part("noise"), study.part("lag"))))  # fmt: skip
+                      lambda: plot_degradation(study.part("noise"), study.part("lag"),
+                                               noise_tuned=study.part("noise-tuned"),
+                                               lag_tuned=study.part("lag-tuned"))))  # fmt: skip
     for fname, caption, make in items:
         fig = make()
         fig.savefig(out / fname, dpi=100)
