@@ -169,6 +169,8 @@ class SimResult:
         Step, horizon, error tolerance for ``time_to_tol``.
     n_steps, record_every : int
         Number of RK4 steps; record interval in steps.
+    engine : str
+        ``"numpy"`` (this module) or ``"fast"`` (:func:`omniproof.simulation.fastbatch.simulate_batch`).
     """
 
     t: np.ndarray
@@ -214,6 +216,7 @@ class SimResult:
     tol: float
     n_steps: int
     record_every: int
+    engine: str = "numpy"
 
     @property
     def n_robots(self) -> int:

@@ -83,12 +83,15 @@ _TANH, _RATIONAL, _EXP = 0, 1, 2
 _NO_ANCHOR = -1.0  # an anchor argument no |x| >= 0 is within SMALL of: forces libm
 
 _jit = nb.njit(cache=True, error_model="numpy", boundscheck=False)
+#: Small helpers used inside the lane loops are inlined by numba itself (an LLVM call in the loop body stops
+#: the loop vectorizer; LLVM's own inliner does not always take them).
+_inl = nb.njit(cache=True, error_model="numpy", boundscheck=False, inline="always")
 
 
 # --- Taylor series for small arguments (|p| <= SMALL) ---------------------------------------------------
 
 
-@_jit
+@_inl
 def _sin_q(p2: float) -> float:
     """``(sin(p) - p)/p`` as a series in ``p^2``: ``-p^2/6 + p^4/120 - ...`` (to ``p^12``)."""
     return p2 * (
@@ -98,7 +101,7 @@ def _sin_q(p2: float) -> float:
     )
 
 
-@_jit
+@_inl
 def _cos_m1(p2: float) -> float:
     """``cos(p) - 1`` as a series in ``p^2`` (to ``p^12``)."""
     return p2 * (
@@ -107,7 +110,7 @@ def _cos_m1(p2: float) -> float:
     )
 
 
-@_jit
+@_inl
 def _tanh_small(p: float) -> float:
     """``tanh(p)`` by its Maclaurin series to ``p^15`` (``|p| <= 0.05``: below 1e-18 relative)."""
     p2 = p * p
@@ -126,7 +129,7 @@ def _tanh_small(p: float) -> float:
     )
 
 
-@_jit
+@_inl
 def _em1_small(p: float) -> float:
     """``1 - exp(-p) = -expm1(-p)`` by its Maclaurin series to ``p^12``."""
     return p + p * p * (
@@ -163,7 +166,7 @@ def _em1_small(p: float) -> float:
 # --- the scalar law with libm (first step of a robot, and any step the fast lanes cannot take) ------
 
 
-@_jit
+@_inl
 def _sgn(x: float) -> float:
     """``numpy.sign``: -1, 0 or 1 (nan stays nan)."""
     if x > 0.0:
