@@ -459,7 +459,7 @@ def _reanchor_etas(W, c1, c2, cw, c3, printed):
 @_jit
 def _group_steps(W, h, n0, n1, n_steps, c1, c2, cw, c3, printed, tol,
                  rec, out, lanes, last_rec):  # fmt: skip
-    """Advance one group of ``G`` robots from step ``n0`` to ``n1`` (and evaluate the end state when ``n1`` is the last)."""
+    """Advance one group of ``G`` robots from step ``n0`` to ``n1`` (then the end state, when ``n1`` is the last)."""
     hr = 0.5 * h
     h2 = 0.5 * h
     h6 = h / 6.0
@@ -526,8 +526,8 @@ def _kernel(WS, h, n0, n1, n_steps, codes, printed, tol, rec, out, lanes,
     """Every group (rows of ``WS``) from step ``n0`` to ``n1``, groups in parallel."""
     for grp in nb.prange(WS.shape[0]):
         _group_steps(
-            WS[grp], h, n0, n1, n_steps, codes[grp, 0], codes[grp, 1], codes[grp, 2], codes[grp, 3], printed, tol, rec, out,
-            lanes[grp], last_rec,
+            WS[grp], h, n0, n1, n_steps, codes[grp, 0], codes[grp, 1], codes[grp, 2], codes[grp, 3], printed, tol,
+            rec, out, lanes[grp], last_rec,
         )  # fmt: skip
 
 

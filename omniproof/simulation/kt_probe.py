@@ -116,12 +116,14 @@ def kt_probe(
     horizon: float | None = None,
     dt: float = DT,
     kt_rule: str = "closed-form",
+    engine: str = "fast",
 ) -> KtProbe:
     """Run the same trajectories with ``k_t = factor * k_t(rule)`` for each factor (eq. 13 conservativeness).
 
     Defaults: ``samples`` 2000 (fast mode 120), ``horizon`` 20 s (fast mode 10 s): the bound (13)
     protects the initial transient, where the errors, and hence the k_t term of B, are largest
-    (``V(t) <= V(0)``).  All factors of one eta combination run in one simulator call.
+    (``V(t) <= V(0)``).  On the fast engine (default) every factor and eta combination runs in one kernel
+    call; ``engine="numpy"`` runs the plain simulator.
     """
     samples = default_probe_samples() if samples is None else _check_int("samples", samples, 1)
     horizon = default_probe_horizon() if horizon is None else horizon
@@ -132,7 +134,8 @@ def kt_probe(
     fs = tuple(sorted(check_positive("factors", f) for f in factors))
     if not fs:
         raise ValueError("factors must contain at least one factor > 0")
-    base = [draw_case(seed, i, variant=variant, kt_rule=kt_rule, dt=dt, horizon=horizon) for i in range(samples)]
+    kw = dict(variant=variant, kt_rule=kt_rule, dt=dt, horizon=horizon, engine=engine)
+    base = [draw_case(seed, i, **kw) for i in range(samples)]
     cases = [replace(c, kt_factor=f, kt=f * c.kt) for f in fs for c in base]
     done = _run_cases(cases, desc="k_t probe")
     per = [done[i * samples : (i + 1) * samples] for i in range(len(fs))]

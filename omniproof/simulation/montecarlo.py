@@ -68,6 +68,7 @@ __all__ = [
     "CONV_TOL",
     "DT",
     "PROBE_FACTORS",
+    "ENGINES",
     "Case",
     "TrajectoryResult",
     "Campaign",
@@ -115,6 +116,10 @@ CONV_TOL = 1e-3  # (d) m and rad
 DT = 1e-2  # RK4 step (s)
 PROBE_FACTORS = (1.0, 3.0, 10.0, 30.0, 100.0, 1000.0, 10000.0)
 _BATCH = 1024
+#: Simulators a campaign can run on: the fast kernel (:func:`omniproof.simulation.fastbatch.simulate_batch`,
+#: every eta combination in one call) or the plain numpy one (:func:`omniproof.simulation.closed_loop.simulate`,
+#: one call per eta combination).  They agree to rounding (tests ``tests/test_fastbatch.py``).
+ENGINES = ("fast", "numpy")
 
 
 def default_samples() -> int:
@@ -261,6 +266,7 @@ class Case:
     dt: float
     horizon: float
     result: TrajectoryResult | None = None
+    engine: str = "fast"
 
     @property
     def etas(self) -> tuple[str, str, str]:
@@ -295,6 +301,7 @@ class Case:
             },
             "dt": self.dt,
             "horizon": self.horizon,
+            "engine": self.engine,
             "result": None if self.result is None else self.result.to_dict(),
         }
 
@@ -350,6 +357,7 @@ class Case:
             dt=dt,
             horizon=horizon,
             result=None if res is None else TrajectoryResult.from_dict(res),
+            engine=check_choice("engine", d.get("engine", "fast"), ENGINES),
         )
 
 
@@ -367,6 +375,7 @@ def draw_case(
     kt_factor: float = 1.0,
     dt: float = DT,
     horizon: float = 60.0,
+    engine: str = "fast",
 ) -> Case:
     """Draw trajectory ``index`` of the campaign seeded ``seed`` (ranges: :data:`RANGES`).
 
@@ -412,40 +421,49 @@ def draw_case(
     kt = kt_factor * _kt(kt_rule, errors0, d, eps, alpha, mu)
     e1, e2, e3 = ETA_COMBOS[index % len(ETA_COMBOS)]
     return Case(
-        index, seed, variant, V, d, eps, alpha, mu, e1, e2, e3, kt_rule, kt_factor, kt, pose0, errors0, ref, dt, horizon
-    )
+        index, seed, variant, V, d, eps, alpha, mu, e1, e2, e3, kt_rule, kt_factor, kt, pose0, errors0, ref, dt, horizon,
+        engine=check_choice("engine", engine, ENGINES),
+    )  # fmt: skip
 
 
 # ---------------------------------------------------------------------------------------- simulation
 
 
-def _simulate_batch(cases: Sequence[Case], record_every: int | None = None) -> tuple[SimResult, list[TrajectoryResult]]:
-    """One :func:`simulate` call for cases sharing (etas, variant, dt, horizon)."""
+def _simulate_batch(
+    cases: Sequence[Case], record_every: int | None = None, desc: str = "simulate"
+) -> tuple[SimResult, list[TrajectoryResult]]:
+    """One simulator call for cases sharing (variant, dt, horizon, engine); the numpy engine also needs one eta
+    combination (the fast kernel takes one per robot)."""
     c0 = cases[0]
     for c in cases:
-        if (c.etas, c.variant, c.dt, c.horizon) != (c0.etas, c0.variant, c0.dt, c0.horizon):
-            raise ValueError("a batch must share eta1, eta2, eta3, variant, dt and horizon")
+        if (c.variant, c.dt, c.horizon, c.engine) != (c0.variant, c0.dt, c0.horizon, c0.engine):
+            raise ValueError("a batch must share variant, dt, horizon and engine")
+        if c0.engine == "numpy" and c.etas != c0.etas:
+            raise ValueError("a numpy batch must share eta1, eta2, eta3")
     ref = SinusoidReference(
         np.concatenate([c.reference.amplitude for c in cases], axis=1),
         np.concatenate([c.reference.frequency for c in cases], axis=1),
         np.concatenate([c.reference.phase for c in cases], axis=1),
         np.concatenate([c.reference.offset for c in cases], axis=1),
     )
-    sim = simulate(
-        ref,
-        np.array([c.pose0 for c in cases], dtype=float),
+    kw = dict(
         V=np.array([c.V for c in cases]),
         d=np.array([c.d for c in cases]),
         kt=np.array([c.kt for c in cases]),
-        eta1=c0.eta1,
-        eta2=c0.eta2,
-        eta3=c0.eta3,
         variant=c0.variant,
         dt=c0.dt,
         T=c0.horizon,
         record_every=record_every,
         tol=CONV_TOL,
     )
+    pose0 = np.array([c.pose0 for c in cases], dtype=float)
+    if c0.engine == "fast":
+        from .fastbatch import simulate_batch
+
+        etas = {k: [getattr(c, k) for c in cases] for k in ("eta1", "eta2", "eta3")}
+        sim = simulate_batch(ref, pose0, **etas, **kw, desc=desc)
+    else:
+        sim = simulate(ref, pose0, eta1=c0.eta1, eta2=c0.eta2, eta3=c0.eta3, **kw)
     lyap0 = sim.lyapunov[0]
     final = np.abs(sim.final_errors).max(axis=0)
     out = []
@@ -470,14 +488,19 @@ def _simulate_batch(cases: Sequence[Case], record_every: int | None = None) -> t
 
 
 def _run_cases(cases: Sequence[Case], desc: str) -> list[Case]:
-    """Simulate cases grouped by eta combination in batches; return them with results, in input order."""
+    """Simulate cases (the fast engine: all in one call; numpy: batches per eta combination); input order kept."""
     groups: dict[tuple, list[int]] = {}
     for pos, c in enumerate(cases):
-        groups.setdefault((c.etas, c.variant, c.dt, c.horizon), []).append(pos)
-    batches = [idx[i : i + _BATCH] for idx in groups.values() for i in range(0, len(idx), _BATCH)]
+        key = (c.variant, c.dt, c.horizon, c.engine) + (() if c.engine == "fast" else c.etas)
+        groups.setdefault(key, []).append(pos)
+    batches = [
+        idx[i : i + (len(idx) if key[3] == "fast" else _BATCH)]
+        for key, idx in groups.items()
+        for i in range(0, len(idx), len(idx) if key[3] == "fast" else _BATCH)
+    ]
     done: list[Case | None] = [None] * len(cases)
-    for batch in progress(batches, total=len(batches), desc=desc):
-        _, results = _simulate_batch([cases[p] for p in batch])
+    for batch in progress(batches, total=len(batches), desc=desc) if len(batches) > 1 else batches:
+        _, results = _simulate_batch([cases[p] for p in batch], desc=desc)
         for p, r in zip(batch, results, strict=True):
             done[p] = replace(cases[p], result=r)
     return done  # type: ignore[return-value]
@@ -535,6 +558,11 @@ class Campaign:
     cases: tuple[Case, ...]
     seconds: float = field(default=0.0, compare=False)
 
+    @property
+    def engine(self) -> str:
+        """The simulator the trajectories ran on (:data:`ENGINES`)."""
+        return self.cases[0].engine if self.cases else "fast"
+
     def array(self, name: str) -> np.ndarray:
         """Per-trajectory values of a :class:`TrajectoryResult` field or property (``nan`` for None)."""
         vals = [getattr(c.result, name) for c in self.cases]
@@ -580,6 +608,7 @@ class Campaign:
             "dt": self.dt,
             "kt_rule": self.kt_rule,
             "kt_factor": self.kt_factor,
+            "engine": self.engine,
             "tolerance": {"load": LOAD_TOL, "lyapunov_relative": LYAP_TOL, "gain": GAIN_TOL, "convergence": CONV_TOL},
             "ranges": {k: list(v) for k, v in RANGES.items()},
             "eta_combos": [list(c) for c in ETA_COMBOS],
@@ -629,6 +658,7 @@ def run_chunk(
     dt: float = DT,
     kt_rule: str = "closed-form",
     kt_factor: float = 1.0,
+    engine: str = "fast",
 ) -> Campaign:
     """Run chunk ``chunk`` (0-based) of ``n_chunks`` of the campaign: trajectories
     ``chunk * samples // n_chunks`` to ``(chunk + 1) * samples // n_chunks - 1``.
@@ -651,7 +681,8 @@ def run_chunk(
     kt_factor = check_positive("kt_factor", kt_factor)
     t0 = time.perf_counter()
     lo, hi = chunk * samples // n_chunks, (chunk + 1) * samples // n_chunks
-    kw = dict(variant=variant, kt_rule=kt_rule, kt_factor=kt_factor, dt=dt, horizon=horizon)
+    engine = check_choice("engine", engine, ENGINES)
+    kw = dict(variant=variant, kt_rule=kt_rule, kt_factor=kt_factor, dt=dt, horizon=horizon, engine=engine)
     cases = [draw_case(seed, i, **kw) for i in range(lo, hi)]
     done = _run_cases(cases, desc=f"montecarlo {variant}")
     return Campaign(
@@ -668,11 +699,13 @@ def run_campaign(
     dt: float = DT,
     kt_rule: str = "closed-form",
     kt_factor: float = 1.0,
+    engine: str = "fast",
 ) -> Campaign:
     """The whole campaign (chunk 0 of 1); see :func:`run_chunk`."""
     return run_chunk(
-        seed, 0, 1, samples=samples, variant=variant, horizon=horizon, dt=dt, kt_rule=kt_rule, kt_factor=kt_factor
-    )
+        seed, 0, 1, samples=samples, variant=variant, horizon=horizon, dt=dt, kt_rule=kt_rule, kt_factor=kt_factor,
+        engine=engine,
+    )  # fmt: skip
 
 
 def merge(parts: Iterable[Campaign]) -> Campaign:
