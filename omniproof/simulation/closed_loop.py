@@ -171,6 +171,8 @@ class SimResult:
         Number of RK4 steps; record interval in steps.
     engine : str
         ``"numpy"`` (this module) or ``"fast"`` (:func:`omniproof.simulation.fastbatch.simulate_batch`).
+    engine_note : str or None
+        Why the numpy path ran when the fast one was asked for (:func:`omniproof.simulation.engine.simulate`).
     """
 
     t: np.ndarray
@@ -217,6 +219,7 @@ class SimResult:
     n_steps: int
     record_every: int
     engine: str = "numpy"
+    engine_note: str | None = None
 
     @property
     def n_robots(self) -> int:

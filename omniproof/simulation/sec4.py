@@ -6,6 +6,8 @@ Setup as printed: reference ``x_r = 0.75 sin(2 pi t/45)``, ``y_r = sin(4 pi t/45
 which eta it used nor the horizon or the integrator: omniproof's default is eta = tanh, a 60 s
 horizon, fixed-step RK4 with dt = 2e-3 s (1e-2 s in fast mode; :func:`omniproof.simulation.casadi_ref.accuracy_study`
 measures what the step costs).  :func:`eta_sensitivity` shows how the results depend on eta.
+The runs use the fast kernel (:func:`omniproof.simulation.engine.simulate`, the same closed loop and
+statistics as the numpy simulator to rounding).
 
 Options: ``--out DIR`` (figures, default ``omniproof-sec4``), ``--json``, ``--eta NAME``,
 ``--variant derived|printed``, ``--fast``.
@@ -22,7 +24,8 @@ from ..model.paper import SEC4, Sec4Setup
 from ..model.references import sec4_reference
 from ..util import config
 from ..util.validate import check_choice, check_positive
-from .closed_loop import SimResult, kt_sec4, simulate
+from .closed_loop import SimResult, kt_sec4
+from .engine import simulate
 
 __all__ = [
     "Sec4Setup",

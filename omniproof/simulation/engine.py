@@ -1,0 +1,57 @@
+"""One entry point for the closed loop (1), (4), (6), (15): the fast kernel where it applies, else numpy.
+
+:func:`simulate` takes the arguments of :func:`omniproof.simulation.closed_loop.simulate` (the plain numpy
+simulator, the reference implementation) plus ``engine``:
+
+* ``"auto"`` (default): the fast kernel (:func:`omniproof.simulation.fastbatch.simulate_batch`) when it can
+  run the request (shipped etas by name, a :class:`~omniproof.model.references.SinusoidReference` of at most
+  :data:`~omniproof.simulation.fastbatch.KMAX` terms per coordinate), else the numpy path, and the result says
+  why (``SimResult.engine == "numpy"``, ``SimResult.engine_note``);
+* ``"fast"``: the fast kernel or a ValueError saying why it cannot;
+* ``"numpy"``: the numpy path.
+
+Both compute the same trajectories and per-step statistics to rounding (``tests/test_fastbatch.py``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from ..util.validate import check_choice
+from .closed_loop import SimResult
+from .closed_loop import simulate as simulate_numpy
+
+__all__ = ["ENGINE_CHOICES", "fallback_reason", "simulate"]
+
+#: Values of ``engine``.
+ENGINE_CHOICES = ("auto", "fast", "numpy")
+
+
+def fallback_reason(reference, eta="tanh", eta1=None, eta2=None, eta3=None) -> str | None:
+    """None when the fast kernel can run this reference and these etas; else the reason, in words."""
+    from .fastbatch import fast_etas
+
+    return fast_etas(eta, eta1, eta2, eta3, reference=reference)
+
+
+def simulate(reference, pose0, *, engine: str = "auto", **kw) -> SimResult:
+    """:func:`omniproof.simulation.closed_loop.simulate` on the engine chosen by ``engine`` (module docstring).
+
+    Returns
+    -------
+    SimResult
+        ``engine`` is ``"fast"`` or ``"numpy"``; ``engine_note`` holds the reason for a fallback under
+        ``engine="auto"`` (None otherwise).
+    """
+    engine = check_choice("engine", engine, ENGINE_CHOICES)
+    if engine == "numpy":
+        return simulate_numpy(reference, pose0, **kw)
+    etas = {k: kw.get(k) for k in ("eta1", "eta2", "eta3")}
+    reason = fallback_reason(reference, kw.get("eta", "tanh"), **etas)
+    if reason is None:
+        from .fastbatch import simulate_batch
+
+        return simulate_batch(reference, pose0, **kw)
+    if engine == "fast":
+        raise ValueError(f"engine 'fast' cannot run this: {reason}")
+    return replace(simulate_numpy(reference, pose0, **kw), engine_note=f"numpy path: {reason}")
