@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 
 from omniproof.model.references import SinusoidReference, random_reference, sec4_reference
-from omniproof.simulation import fastbatch, montecarlo as mc
+from omniproof.simulation import fastbatch
+from omniproof.simulation import montecarlo as mc
 from omniproof.simulation.closed_loop import kt_sec4, simulate
 from omniproof.simulation.engine import simulate as simulate_auto
 

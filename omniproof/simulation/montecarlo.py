@@ -421,8 +421,8 @@ def draw_case(
     kt = kt_factor * _kt(kt_rule, errors0, d, eps, alpha, mu)
     e1, e2, e3 = ETA_COMBOS[index % len(ETA_COMBOS)]
     return Case(
-        index, seed, variant, V, d, eps, alpha, mu, e1, e2, e3, kt_rule, kt_factor, kt, pose0, errors0, ref, dt, horizon,
-        engine=check_choice("engine", engine, ENGINES),
+        index, seed, variant, V, d, eps, alpha, mu, e1, e2, e3, kt_rule, kt_factor, kt, pose0, errors0, ref, dt,
+        horizon, engine=check_choice("engine", engine, ENGINES),
     )  # fmt: skip
 
 
