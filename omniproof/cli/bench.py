@@ -11,15 +11,17 @@ import json
 
 from ..proofs.bench import run_proof_bench
 from ..simulation.bench import PLAIN_DT, format_bench, run_bench
+from ..simulation.bench_campaign import run_campaign_bench
 from .modes import ModeOptions
 
 __all__ = ["add_cli", "GLOSSARY"]
 
-_SIMULATION, _PROOFS = "the simulation benchmark", "--proofs"
+_SIMULATION, _PROOFS, _CAMPAIGN = "the simulation benchmark", "--proofs", "--campaign"
 _OPTIONS = ModeOptions("bench")
 #: The library's defaults, shown in the help and used when an option is not given (one source).
 _SIM = {k: v.default for k, v in inspect.signature(run_bench).parameters.items()}
 _PRF = {k: v.default for k, v in inspect.signature(run_proof_bench).parameters.items()}
+_CMP = {k: v.default for k, v in inspect.signature(run_campaign_bench).parameters.items()}
 
 _DESCRIPTION = (
     "Time the Sec. 4 simulation (N robots with random initial poses tracking the Sec. 4 reference under "
@@ -62,13 +64,26 @@ GLOSSARY = (
     "construction (15), derived and as printed) is proved --repeat times, each time in a fresh solver;\n"
     "the figure is the median solver time in seconds.\n"
     "\n"
+    "--campaign: the Monte Carlo campaign of 'omniproof montecarlo' (same draws for the same --seed and\n"
+    "--samples; 60 s horizon, RK4 dt 0.01 s) simulated by the plain numpy simulator and by the fast kernel\n"
+    "(omniproof.simulation.fastbatch) in one run; trajectories per second and robot-steps per second for\n"
+    "each, their ratio (fast over plain), and the largest difference between the two in any reported\n"
+    "campaign statistic and in any per-trajectory statistic.\n"
+    "\n"
     "exit codes: 0 done, 2 bad input, 130 interrupted"
 )
 
 
 def _cmd(args: argparse.Namespace) -> int:
-    mode = _PROOFS if args.proofs else _SIMULATION
+    mode = _PROOFS if args.proofs else (_CAMPAIGN if args.campaign else _SIMULATION)
     _OPTIONS.check(args, mode)
+    if args.campaign:
+        from ..simulation.bench_campaign import format_campaign_bench
+
+        kw = {k: getattr(args, k) for k in ("samples", "seed", "variant", "threads") if getattr(args, k) is not None}
+        cb = run_campaign_bench(**kw)
+        print(json.dumps(cb.to_dict(), indent=2) if args.json else format_campaign_bench(cb))
+        return 0
     if args.proofs:
         from ..proofs.bench import format_proof_bench
 
@@ -92,6 +107,9 @@ def add_cli(sub: argparse._SubParsersAction) -> None:
     sim = (_SIMULATION,)
     mode = p.add_argument_group("mode (default: the simulation benchmark)").add_mutually_exclusive_group()
     mode.add_argument("--proofs", action="store_true", help="instead: seconds per z3 proof, every obligation")
+    mode.add_argument(
+        "--campaign", action="store_true", help="instead: the Monte Carlo campaign on the plain and the fast engine"
+    )
 
     g = p.add_argument_group("simulation benchmark")
     add = _OPTIONS.add
@@ -106,11 +124,16 @@ def add_cli(sub: argparse._SubParsersAction) -> None:
         help="robots compared with the tight reference (1 to 16)")  # fmt: skip
     add(g, sim, "--accuracy-horizon", type=float, metavar="SECONDS", shown=f"{_SIM['accuracy_horizon']:g}",
         help="simulated seconds of the fast ways' accuracy runs on the subset")  # fmt: skip
-    add(g, sim, "--seed", type=int, shown=_SIM["seed"],
-        help="seed of the random initial poses (x, y uniform in [-1, 1] m, theta in [-pi, pi])")  # fmt: skip
-    add(g, sim, "--threads", type=int, metavar="T", shown="all cores numba sees",
+    add(g, (_SIMULATION, _CAMPAIGN), "--seed", type=int, shown=_SIM["seed"],
+        help="seed of the random initial poses (x, y uniform in [-1, 1] m, theta in [-pi, pi]); with --campaign "
+        "the campaign seed")  # fmt: skip
+    add(g, (_SIMULATION, _CAMPAIGN), "--threads", type=int, metavar="T", shown="all cores numba sees",
         help="numba threads of the fast kernel")  # fmt: skip
     add(g, sim, "--no-bare", action="store_true", help="skip the plain_bare run")
+
+    c = p.add_argument_group("--campaign")
+    add(c, (_CAMPAIGN,), "--samples", type=int, metavar="N", shown=_CMP["samples"], help="trajectories")
+    add(c, (_CAMPAIGN,), "--variant", choices=("derived", "printed"), shown=_CMP["variant"], help="law (15)")
 
     q = p.add_argument_group("--proofs")
     add(q, (_PROOFS,), "--repeat", type=int, metavar="R", shown=_PRF["repeat"], help="runs per obligation (median)")
