@@ -41,6 +41,7 @@ the command line is :mod:`omniproof.cli.montecarlo`.  Those modules share this o
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import time
@@ -392,6 +393,16 @@ def draw_case(
     kt_rule = check_choice("kt_rule", kt_rule, KT_RULES)
     kt_factor = check_positive("kt_factor", kt_factor)
     dt, horizon = _check_dt_horizon(dt, horizon)
+    engine = check_choice("engine", engine, ENGINES)
+    base = _draw(seed, index, kt_rule, float(kt_factor))
+    return replace(base, variant=variant, dt=dt, horizon=horizon, engine=engine)
+
+
+@functools.lru_cache(maxsize=20_000)
+def _draw(seed: int, index: int, kt_rule: str, kt_factor: float) -> Case:
+    """The random part of :func:`draw_case` (cached: the derived and printed campaigns and the k_t probe of
+    one seed draw the same set-ups; variant, dt, horizon and engine are only labels of a case)."""
+    variant, dt, horizon = "derived", DT, 60.0
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
 
     def logu(lo: float, hi: float) -> float:
@@ -422,7 +433,7 @@ def draw_case(
     e1, e2, e3 = ETA_COMBOS[index % len(ETA_COMBOS)]
     return Case(
         index, seed, variant, V, d, eps, alpha, mu, e1, e2, e3, kt_rule, kt_factor, kt, pose0, errors0, ref, dt,
-        horizon, engine=check_choice("engine", engine, ENGINES),
+        horizon,
     )  # fmt: skip
 
 
