@@ -38,7 +38,11 @@ def _run(cmd: list[str], env: dict[str, str] | None = None) -> int:
 
 
 def setup() -> None:
-    """Create .venv and install omniproof[dev] with the pinned constraints, if not done already."""
+    """Create .venv and install omniproof[dev,dask] with the pinned constraints, if not done already.
+
+    The dask extra is for the test suite (montecarlo --dask is tested on a local cluster); a plain
+    ``pip install omniproof`` stays without it.
+    """
     if sys.version_info < (3, 11):  # noqa: UP036 - tasks.py may be run by an older python3
         sys.exit(f"tasks.py: Python >= 3.11 is required; this is {sys.version.split()[0]}")
     if not PY.exists():
@@ -52,7 +56,7 @@ def setup() -> None:
     pip = [str(PY), "-m", "pip", "install", "--disable-pip-version-check", "-q"]
     if _run(pip + ["--upgrade", "pip"]) != 0:
         sys.exit("tasks.py: pip upgrade failed")
-    if _run(pip + ["-c", "constraints.txt", "-e", ".[dev]"]) != 0:
+    if _run(pip + ["-c", "constraints.txt", "-e", ".[dev,dask]"]) != 0:
         sys.exit("tasks.py: installing the dependencies failed")
     STAMP.write_text(digest)
 

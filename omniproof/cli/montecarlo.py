@@ -32,6 +32,7 @@ from ..simulation.montecarlo import (
     default_samples,
     merge_summaries,
     run_chunk,
+    summary_lines,
 )
 from ..simulation.replay import load_case, replay
 from ..util import config
@@ -61,6 +62,7 @@ _EPILOG = (
     "  omniproof montecarlo --seed 1 --chunk 0 --chunks 4 --json > c0.json   # ... c1-c3, any machine\n"
     "  omniproof montecarlo --merge c0.json c1.json c2.json c3.json          # = the unchunked totals\n"
     "  omniproof montecarlo --replay c0.json                                 # its worst case alone\n"
+    "  omniproof montecarlo --samples 1000000 --chunks 400 --dask tcp://host:8786 --json  # on a cluster\n"
     "  omniproof montecarlo --kt-probe --json\n"
     "\n"
     "Trajectory i of a campaign is drawn from child i of numpy's SeedSequence(seed), so results do not\n"
@@ -140,15 +142,36 @@ def _cmd(args: argparse.Namespace) -> int:
         probe = kt_probe(samples, seed, factors=factors, **_common(args))
         print(json.dumps(probe.to_dict(), indent=2) if args.json else "\n".join(probe.table_lines()))
         return 0
+    kt_factor = 1.0 if args.kt_factor is None else args.kt_factor
+    if args.dask is not None:
+        return _dask(args, seed, samples, kt_factor)
     chunk = 0 if args.chunk is None else args.chunk
     chunks = 1 if args.chunks is None else args.chunks
-    kt_factor = 1.0 if args.kt_factor is None else args.kt_factor
     camp = run_chunk(seed, chunk, chunks, samples=samples, kt_factor=kt_factor, **_common(args))
     if args.json:
         print(camp.to_json())
     else:
         print("\n".join(camp.summary_lines()))
         print(f"{camp.seconds:.1f} s (wall)", file=sys.stderr)
+    return 0
+
+
+def _dask(args: argparse.Namespace, seed: int, samples: int | None, kt_factor: float) -> int:
+    from ..simulation.dask_campaign import run_dask
+
+    if args.chunk is not None:
+        raise ValueError(
+            "montecarlo: --chunk does not apply with --dask (each chunk is a Dask task; --chunks sets how many)"
+        )
+    address = None if args.dask == "local" else args.dask
+    out = run_dask(seed, samples, chunks=args.chunks, address=address, kt_factor=kt_factor, **_common(args))
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        print("\n".join(summary_lines(out)))
+        dk = out["dask"]
+        print(f"{dk['seconds']:.1f} s (wall), {dk['tasks']} Dask tasks on {dk['workers']} workers ({dk['scheduler']})",
+              file=sys.stderr)  # fmt: skip
     return 0
 
 
@@ -244,6 +267,17 @@ def add_cli(sub: argparse._SubParsersAction) -> None:
         type=int,
         metavar="N",
         help="split the campaign into N chunks of consecutive trajectories (default: 1)",
+    )
+
+    _OPTIONS.add(
+        c,
+        (_CAMPAIGN,),
+        "--dask",
+        nargs="?",
+        const="local",
+        metavar="ADDRESS",
+        help="run the chunks as Dask tasks: on a local cluster (no ADDRESS) or on the scheduler at ADDRESS "
+        "(tcp://host:8786); the same JSON as the serial run plus a 'dask' entry; needs omniproof[dask]",
     )
 
     k = p.add_argument_group("--kt-probe only")

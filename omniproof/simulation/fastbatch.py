@@ -29,6 +29,7 @@ Results do not depend on thread count, block size or the order and grouping of r
 from __future__ import annotations
 
 import math
+import threading
 import time
 from collections.abc import Sequence
 
@@ -60,6 +61,9 @@ REC_FIELDS = (
 
 _TANH, _RATIONAL, _EXP = ETA_CODES["tanh"], ETA_CODES["rational"], ETA_CODES["exp"]
 _jit = nb.njit(cache=True, error_model="numpy", boundscheck=False)
+#: One kernel run at a time per process: numba's default threading layer is not thread-safe, and a Dask
+#: worker with several threads would call it concurrently (run one thread per worker to use every core).
+_KERNEL_LOCK = threading.Lock()
 _inl = nb.njit(cache=True, error_model="numpy", boundscheck=False, inline="always")
 
 # --- rows of a group's flat work array W (row r of lane g at r * G + g) --------------------------------
@@ -696,6 +700,7 @@ def simulate_batch(
     m = len(rec_steps)
     out = np.full((m, _NREC, n), np.nan)
     block = max(1, int(block))
+    _KERNEL_LOCK.acquire()
     old = nb.get_num_threads()
     nb.set_num_threads(old if threads is None else int(threads))
     try:
@@ -706,6 +711,7 @@ def simulate_batch(
                     record_every, out, lanes, m - 1)  # fmt: skip
     finally:
         nb.set_num_threads(old)
+        _KERNEL_LOCK.release()
     W3 = WS.reshape(ng, _NROW, G)
     real = lanes >= 0
 

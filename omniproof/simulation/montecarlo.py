@@ -80,6 +80,7 @@ __all__ = [
     "run_campaign",
     "merge",
     "merge_summaries",
+    "summary_lines",
 ]
 
 #: Sampled parameter ranges (lo, hi, distribution); see the module docstring.
@@ -643,19 +644,23 @@ class Campaign:
 
     def summary_lines(self) -> list[str]:
         """Human-readable summary, rounded."""
-        d = self.to_dict()
-        part = f" (chunk {self.chunk} of {self.chunks}: {len(self.cases)} trajectories)" if self.chunks > 1 else ""
-        return [
-            f"Monte Carlo, variant {self.variant}: {self.samples} trajectories{part}, seed {self.seed}, "
-            f"horizon {self.horizon:g} s, dt {self.dt:g} s, k_t = {self.kt_factor:g} x {self.kt_rule}",
-            f"(a) wheel limit |v_iw| <= V (load <= 1 + {LOAD_TOL:g}): {d['violations']} violations; "
-            f"max load {d['max_load']:.6f}",
-            f"(b) V(t) non-increasing (increase <= {LYAP_TOL:g} V(0)): {d['lyapunov_increases']} increases; "
-            f"max relative increase {d['max_lyapunov_increase_relative']:.3g}",
-            f"(c) gains k_x, k_y, k_theta >= 0: {d['negative_gains']} negative; min gain {d['min_gain']:.4g}",
-            f"(d) errors <= {CONV_TOL:g} by the horizon: {d['converged']}/{len(self.cases)} converged; "
-            f"max final error {d['max_final_error']:.3g}",
-        ]
+        return summary_lines(self.to_dict())
+
+
+def summary_lines(d: dict[str, Any]) -> list[str]:
+    """The rounded summary of a campaign summary dict (:meth:`Campaign.to_dict`, or merged chunk summaries)."""
+    part = f" (chunk {d['chunk']} of {d['chunks']}: {d['trajectories']} trajectories)" if d["chunks"] > 1 else ""
+    return [
+        f"Monte Carlo, variant {d['variant']}: {d['samples']} trajectories{part}, seed {d['seed']}, "
+        f"horizon {d['horizon']:g} s, dt {d['dt']:g} s, k_t = {d['kt_factor']:g} x {d['kt_rule']}",
+        f"(a) wheel limit |v_iw| <= V (load <= 1 + {LOAD_TOL:g}): {d['violations']} violations; "
+        f"max load {d['max_load']:.6f}",
+        f"(b) V(t) non-increasing (increase <= {LYAP_TOL:g} V(0)): {d['lyapunov_increases']} increases; "
+        f"max relative increase {d['max_lyapunov_increase_relative']:.3g}",
+        f"(c) gains k_x, k_y, k_theta >= 0: {d['negative_gains']} negative; min gain {d['min_gain']:.4g}",
+        f"(d) errors <= {CONV_TOL:g} by the horizon: {d['converged']}/{d['trajectories']} converged; "
+        f"max final error {d['max_final_error']:.3g}",
+    ]
 
 
 def run_chunk(
