@@ -135,3 +135,19 @@ def test_custom_eta_or_unknown_reference_falls_back_and_says_so():
     r = simulate_auto(many, pose, **kw)
     assert r.engine == "numpy" and "4 terms" in r.engine_note
     assert np.array_equal(r.pose, simulate(many, pose, **kw).pose)
+
+
+def test_b_outside_raises_or_is_recorded_as_numpy_does():
+    """k_t far above the bound (13) moves B of eq. (11) out of the octahedron: both engines raise the same
+    error (robot, time, load_B) with outside='raise' and count the same steps with outside='record'."""
+    ref = sec4_reference()
+    pose = np.array([[-0.5, 0.2, 0.0], [0.4, -0.9, 2.0]])
+    kw = dict(V=2.0, d=0.7, kt=np.array([1.6e-4, 200.0]), dt=1e-2, T=2.0)
+    msgs = []
+    for fn in (simulate, fastbatch.simulate_batch):
+        with pytest.raises(ValueError, match="left the admissible set for robot 1") as info:
+            fn(ref, pose, **kw)
+        msgs.append(str(info.value).split(":")[0])
+    assert msgs[0] == msgs[1]
+    a, b = simulate(ref, pose, outside="record", **kw), fastbatch.simulate_batch(ref, pose, outside="record", **kw)
+    assert a.b_outside_steps[1] > 0 and np.array_equal(a.b_outside_steps, b.b_outside_steps)

@@ -27,11 +27,12 @@ __all__ = ["ENGINE_CHOICES", "fallback_reason", "simulate"]
 ENGINE_CHOICES = ("auto", "fast", "numpy")
 
 
-def fallback_reason(reference, eta="tanh", eta1=None, eta2=None, eta3=None) -> str | None:
-    """None when the fast kernel can run this reference and these etas; else the reason, in words."""
+def fallback_reason(reference, eta="tanh", eta1=None, eta2=None, eta3=None, **options) -> str | None:
+    """None when the fast kernel can run this reference, these etas and options (base, wrap_heading,
+    outside); else the reason, in words."""
     from .fastbatch import fast_etas
 
-    return fast_etas(eta, eta1, eta2, eta3, reference=reference)
+    return fast_etas(eta, eta1, eta2, eta3, reference=reference, **options)
 
 
 def simulate(reference, pose0, *, engine: str = "auto", **kw) -> SimResult:
@@ -47,7 +48,8 @@ def simulate(reference, pose0, *, engine: str = "auto", **kw) -> SimResult:
     if engine == "numpy":
         return simulate_numpy(reference, pose0, **kw)
     etas = {k: kw.get(k) for k in ("eta1", "eta2", "eta3")}
-    reason = fallback_reason(reference, kw.get("eta", "tanh"), **etas)
+    opts = {k: kw[k] for k in ("base", "wrap_heading", "outside") if k in kw}
+    reason = fallback_reason(reference, kw.get("eta", "tanh"), **etas, **opts)
     if reason is None:
         from .fastbatch import simulate_batch
 

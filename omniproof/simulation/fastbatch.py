@@ -76,6 +76,7 @@ _RTA, _RCA, _RSA = 54, 55, 56  # theta_r anchor: argument, cos, sin
 (_XE1, _YE1, _TE1, _VX1, _VY1, _OM1, _LOAD1, _LYAP1, _KX1, _KY1, _KTH1, _WB1, _LB1, _WH1, _ER1) = range(57, 72)
 # running statistics
 (_MLOAD, _MLOADT, _MWHEEL, _MDV, _PLYAP, _MKX, _MKY, _MKTH, _MLB, _LAST, _DIV, _NBAD) = range(72, 84)
+_NBOUT, _OUTK, _OUTL = 84, 85, 86  # steps with load_B >= 1; the first stage (4 k + stage) with it, and its load_B
 _NREC = len(REC_FIELDS)
 
 
@@ -83,8 +84,8 @@ _NREC = len(REC_FIELDS)
 # Term (q, k) (coordinate q of x_r, y_r, theta_r; term k < KMAX) of a lane lives in rows ``base + KMAX q + k``
 # of seven blocks: sin and cos of ``w t + p`` (the phasor), cos and sin of ``w dt/2`` (the rotation),
 # the amplitude a, a w, the frequency w and the phase p; then the offsets c_x, c_y, c_theta.
-_PS, _PC, _PCR, _PSR, _PA, _PAW, _PW, _PP = (84 + 3 * KMAX * i for i in range(8))
-_POFF = 84 + 24 * KMAX
+_PS, _PC, _PCR, _PSR, _PA, _PAW, _PW, _PP = (87 + 3 * KMAX * i for i in range(8))
+_POFF = 87 + 24 * KMAX
 _NROW = _POFF + 3
 
 
@@ -212,7 +213,7 @@ def _eta_lane(code, b, a, ea):
 
 
 @_inl
-def _law_lane(W, g, cst, wgt, rb, c1, c2, cw, c3, printed, first):
+def _law_lane(W, g, cst, wgt, rb, c1, c2, cw, c3, printed, first, flat):
     """One RK4 stage of lane ``g`` at pose ``P + cst K`` with the reference rows ``rb``; ``K`` <- f, ``S`` += wgt f.
 
     With ``first`` (stage 1, the state at the step point) it also stores the stage-1 values and statistics.
@@ -288,6 +289,16 @@ def _law_lane(W, g, cst, wgt, rb, c1, c2, cw, c3, printed, first):
         kth = e4 * dP if printed else (sw / te if te != 0.0 else 0.0)
         _store_first(W, g, xe, ye, te, vx, vy, om, sx, sy, kth, wB, ax, ay, V, d, kt)
     W[_BAD * G + g] = 1.0 if (bad | f1 | f2 | f3 | f4) else W[_BAD * G + g]
+    _check_B(W, g, ax, ay, wB, V, d, flat)
+
+
+@_inl
+def _check_B(W, g, ax, ay, wB, V, d, flat):
+    """Keep the first stage (``flat = 4 k + stage``) at which B of eq. (11) is not inside (load_B >= 1)."""
+    lb = (abs(ax) + abs(ay) + d * abs(wB)) / V
+    new = (lb >= 1.0) & (W[_OUTK * G + g] < 0.0)
+    W[_OUTK * G + g] = flat if new else W[_OUTK * G + g]
+    W[_OUTL * G + g] = lb if new else W[_OUTL * G + g]
 
 
 @_inl
@@ -316,7 +327,7 @@ def _store_first(W, g, xe, ye, te, vx, vy, om, sx, sy, kth, wB, ax, ay, V, d, kt
 
 
 @_jit
-def _law_libm(W, g, x, y, th, rb, c1, c2, cw, c3, printed, first):
+def _law_libm(W, g, x, y, th, rb, c1, c2, cw, c3, printed, first, flat):
     """The law (15) with every function by libm (``_control_core`` verbatim) at pose ``(x, y, th)``, rows ``rb``.
 
     Returns ``(x', y', theta')``; stores ``|x_e|, |y_e|, |theta_e|`` and, with ``first``, the stage-1 values.
@@ -353,6 +364,7 @@ def _law_libm(W, g, x, y, th, rb, c1, c2, cw, c3, printed, first):
     W[_B1 * G + g] = abs(xe)
     W[_B2 * G + g] = abs(ye)
     W[_B3 * G + g] = abs(te)
+    _check_B(W, g, ax, ay, wB, V, d, flat)
     if first:
         if printed:
             kth = _eta_libm(c3, abs(te)) * dP
@@ -363,16 +375,17 @@ def _law_libm(W, g, x, y, th, rb, c1, c2, cw, c3, printed, first):
 
 
 @_jit
-def _step_libm(W, g, h, c1, c2, cw, c3, printed):
+def _step_libm(W, g, h, c1, c2, cw, c3, printed, f0):
     """One RK4 step of lane ``g`` by :func:`_law_libm` (stage-1 values too); new pose to ``XN, YN, THN``."""
     x = W[_X * G + g]
     y = W[_Y * G + g]
     th = W[_TH * G + g]
     h2 = 0.5 * h
-    k1x, k1y, k1t = _law_libm(W, g, x, y, th, _R0, c1, c2, cw, c3, printed, True)
-    k2x, k2y, k2t = _law_libm(W, g, x + h2 * k1x, y + h2 * k1y, th + h2 * k1t, _RH, c1, c2, cw, c3, printed, False)
-    k3x, k3y, k3t = _law_libm(W, g, x + h2 * k2x, y + h2 * k2y, th + h2 * k2t, _RH, c1, c2, cw, c3, printed, False)
-    k4x, k4y, k4t = _law_libm(W, g, x + h * k3x, y + h * k3y, th + h * k3t, _R1, c1, c2, cw, c3, printed, False)
+    a = (c1, c2, cw, c3, printed)
+    k1x, k1y, k1t = _law_libm(W, g, x, y, th, _R0, *a, True, f0)
+    k2x, k2y, k2t = _law_libm(W, g, x + h2 * k1x, y + h2 * k1y, th + h2 * k1t, _RH, *a, False, f0 + 1.0)
+    k3x, k3y, k3t = _law_libm(W, g, x + h2 * k2x, y + h2 * k2y, th + h2 * k2t, _RH, *a, False, f0 + 2.0)
+    k4x, k4y, k4t = _law_libm(W, g, x + h * k3x, y + h * k3y, th + h * k3t, _R1, *a, False, f0 + 3.0)
     h6 = h / 6.0
     W[_XN * G + g] = x + h6 * (((0.0 + k1x) + 2.0 * k2x) + 2.0 * k3x + k4x)
     W[_YN * G + g] = y + h6 * (((0.0 + k1y) + 2.0 * k2y) + 2.0 * k3y + k4y)
@@ -399,6 +412,7 @@ def _track(W, k, h, tol):
         W[_MKY * G + g] = min(W[_MKY * G + g], W[_KY1 * G + g])
         W[_MKTH * G + g] = min(W[_MKTH * G + g], W[_KTH1 * G + g])
         W[_MLB * G + g] = max(W[_MLB * G + g], W[_LB1 * G + g])
+        W[_NBOUT * G + g] += 1.0 if W[_LB1 * G + g] >= 1.0 else 0.0
         W[_LAST * G + g] = k if W[_ER1 * G + g] > tol else W[_LAST * G + g]
 
 
@@ -482,21 +496,22 @@ def _group_steps(W, h, n0, n1, n_steps, c1, c2, cw, c3, printed, tol,
             W[_SY * G + g] = 0.0
             W[_ST * G + g] = 0.0
             W[_BAD * G + g] = 0.0
+        f0 = 4.0 * n
         for g in range(G):
-            _law_lane(W, g, 0.0, 1.0, _R0, c1, c2, cw, c3, printed, True)
+            _law_lane(W, g, 0.0, 1.0, _R0, c1, c2, cw, c3, printed, True, f0)
         for g in range(G):
-            _law_lane(W, g, h2, 2.0, _RH, c1, c2, cw, c3, printed, False)
+            _law_lane(W, g, h2, 2.0, _RH, c1, c2, cw, c3, printed, False, f0 + 1.0)
         for g in range(G):
-            _law_lane(W, g, h2, 2.0, _RH, c1, c2, cw, c3, printed, False)
+            _law_lane(W, g, h2, 2.0, _RH, c1, c2, cw, c3, printed, False, f0 + 2.0)
         for g in range(G):
-            _law_lane(W, g, h, 1.0, _R1, c1, c2, cw, c3, printed, False)
+            _law_lane(W, g, h, 1.0, _R1, c1, c2, cw, c3, printed, False, f0 + 3.0)
         for g in range(G):
             W[_XN * G + g] = W[_X * G + g] + h6 * W[_SX * G + g]
             W[_YN * G + g] = W[_Y * G + g] + h6 * W[_SY * G + g]
             W[_THN * G + g] = W[_TH * G + g] + h6 * W[_ST * G + g]
         for g in range(G):
             if W[_BAD * G + g] != 0.0:
-                _step_libm(W, g, h, c1, c2, cw, c3, printed)
+                _step_libm(W, g, h, c1, c2, cw, c3, printed, f0)
                 W[_NBAD * G + g] += 1.0
         _track(W, n, h, tol)
         if n % rec == 0:
@@ -515,11 +530,13 @@ def _group_steps(W, h, n0, n1, n_steps, c1, c2, cw, c3, printed, tol,
             W[_SY * G + g] = 0.0
             W[_ST * G + g] = 0.0
             W[_BAD * G + g] = 0.0
+        fT = 4.0 * n_steps
         for g in range(G):
-            _law_lane(W, g, 0.0, 1.0, _R0, c1, c2, cw, c3, printed, True)
+            _law_lane(W, g, 0.0, 1.0, _R0, c1, c2, cw, c3, printed, True, fT)
         for g in range(G):
             if W[_BAD * G + g] != 0.0:
-                _law_libm(W, g, W[_X * G + g], W[_Y * G + g], W[_TH * G + g], _R0, c1, c2, cw, c3, printed, True)
+                x, y, th = W[_X * G + g], W[_Y * G + g], W[_TH * G + g]
+                _law_libm(W, g, x, y, th, _R0, c1, c2, cw, c3, printed, True, fT)
         _track(W, n_steps, h, tol)
         _record(W, last_rec, out, lanes)
 
@@ -563,7 +580,7 @@ def _slot_names(n: int, eta, eta1, eta2, eta3) -> list[np.ndarray] | str:
     return out
 
 
-def fast_etas(eta="tanh", eta1=None, eta2=None, eta3=None, reference=None) -> str | None:
+def fast_etas(eta="tanh", eta1=None, eta2=None, eta3=None, reference=None, **options) -> str | None:
     """None when :func:`simulate_batch` can run these etas and this reference; else the reason it cannot.
 
     The kernel knows the shipped etas by name (:data:`omniproof.simulation.fastsim.ETA_CODES`, one name per
@@ -572,6 +589,12 @@ def fast_etas(eta="tanh", eta1=None, eta2=None, eta3=None, reference=None) -> st
     """
     if reference is not None and not isinstance(reference, SinusoidReference):
         return f"the reference is a {type(reference).__name__}; the kernel knows only SinusoidReference"
+    if options.get("base") is not None:
+        return "a wheel layout (base) runs the ray-casting law, which this kernel does not hold"
+    if options.get("wrap_heading"):
+        return "wrap_heading=True is not in this kernel"
+    if options.get("outside", "raise") not in ("raise", "record"):
+        return f"outside={options['outside']!r} is not in this kernel (it knows 'raise' and 'record')"
     if reference is not None and reference.n_terms > KMAX:
         return f"the reference has {reference.n_terms} terms per coordinate; the kernel holds at most {KMAX}"
     for name, val in (("eta1", eta1), ("eta2", eta2), ("eta3", eta3)):
@@ -620,6 +643,9 @@ def simulate_batch(
     record_every: int | None = 10,
     tol: float = 1e-3,
     eps: float | None = None,
+    base=None,
+    wrap_heading: bool = False,
+    outside: str = "raise",
     threads: int | None = None,
     desc: str = "fast kernel",
     block: int = 200,
@@ -628,13 +654,23 @@ def simulate_batch(
 
     Differences: each of ``eta1, eta2, eta3`` may also be a sequence of names, one per robot (any shipped
     combination per robot); a Python function is refused (ValueError naming it; :func:`fast_etas` tells in
-    advance, and :func:`omniproof.simulation.engine.simulate` falls back to numpy).  The result's ``engine``
-    is ``"fast"``.  ``threads`` sets numba's thread count; ``block`` the steps per kernel call (progress).
+    advance, and :func:`omniproof.simulation.engine.simulate` falls back to numpy), and so are a ``base``,
+    ``wrap_heading=True`` and ``outside="scale"`` (not in this kernel).  ``outside`` is ``"raise"`` (B of eq. (11)
+    outside the octahedron at any RK4 stage raises the ValueError of simulate(), at the earliest such stage) or
+    ``"record"`` (counted in ``b_outside_steps``).  The result's ``engine`` is ``"fast"``.  ``threads`` sets
+    numba's thread count; ``block`` the steps per kernel call (progress).
     Results are bit-identical for any ``threads``, ``block`` and order of robots.
     """
-    from .closed_loop import _check_reference, _eta_name
+    from .closed_loop import _check_reference, _eta_name, _raise_outside
 
     reference = _check_reference(reference)
+    if not isinstance(reference, SinusoidReference):
+        raise ValueError(f"reference must be a SinusoidReference for the fast kernel; got {type(reference).__name__}")
+    if base is not None or wrap_heading:
+        raise ValueError(
+            "the fast kernel runs the paper's robot (no base) without wrap_heading; use closed_loop.simulate"
+        )
+    outside = check_choice("outside", outside, ("raise", "record"))
     p0 = _check_pose0(pose0)
     from ..util.validate import check_finite_array
 
@@ -675,7 +711,7 @@ def simulate_batch(
     WS[:, (_A1, _A2, _A3, _A4), :] = -1.0
     WS[:, (_MLOAD, _MDV, _MLB), :] = -np.inf
     WS[:, (_MKX, _MKY, _MKTH), :] = np.inf
-    WS[:, _LAST, :] = -1.0
+    WS[:, (_LAST, _OUTK), :] = -1.0
     # per-lane reference, as ReferenceStepper(reference, dt/2) evaluates it; terms padded to KMAX with zeros
     hr = 0.5 * dt
     ridx = src if reference.n_robots > 1 else np.zeros_like(src)
@@ -728,6 +764,14 @@ def simulate_batch(
     if np.any(div > 0):
         bad = int(np.argmax(div > 0))
         raise FloatingPointError(f"simulation diverged (non-finite pose) for robot {bad} at t = {div[bad] * dt:.6g}")
+    if outside == "raise":
+        first = per(_OUTK)
+        hit = first >= 0
+        if np.any(hit):
+            f = float(first[hit].min())
+            k, st = divmod(int(f), 4)
+            lb = np.where(first == f, per(_OUTL), 0.0)
+            _raise_outside((None,) * 7 + (lb,), k * dt + (0.0, 0.5 * dt, 0.5 * dt, dt)[st])
     rec = {k: out[:, i, :] for i, k in enumerate(REC_FIELDS)}
     vx, vy, w = rec["vx"], rec["vy"], rec["omega"]
     dw = dv * w
@@ -758,6 +802,8 @@ def simulate_batch(
         tol=tol,
         n_steps=n_steps,
         record_every=record_every,
+        outside=outside,
+        b_outside_steps=per(_NBOUT).astype(np.int64),
         engine="fast",
     )
 

@@ -467,6 +467,7 @@ def _simulate_batch(
         T=c0.horizon,
         record_every=record_every,
         tol=CONV_TOL,
+        outside="record",  # B outside P is recorded (a load violation), never raised: the k_t probe needs it
     )
     pose0 = np.array([c.pose0 for c in cases], dtype=float)
     if c0.engine == "fast":
