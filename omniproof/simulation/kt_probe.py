@@ -122,7 +122,10 @@ def kt_probe(
 
     Defaults: ``samples`` 2000 (fast mode 120), ``horizon`` 20 s (fast mode 10 s): the bound (13)
     protects the initial transient, where the errors, and hence the k_t term of B, are largest
-    (``V(t) <= V(0)``).  On the fast engine (default) every factor and eta combination runs in one kernel
+    (``V(t) <= V(0)``).  At factors of 1000 and more B lies far outside the octahedron, the inputs reach
+    hundreds of times the wheel limit and RK4 at dt = 0.01 s is far beyond its stable step: those trajectories
+    amplify rounding, so their largest loads differ between engines (measured: 37.3 vs 48.4 at factor 1000,
+    fast mode) while the counts agree; at factors up to 100 both engines agree to 1e-15.  On the fast engine (default) every factor and eta combination runs in one kernel
     call; ``engine="numpy"`` runs the plain simulator.
     """
     samples = default_probe_samples() if samples is None else _check_int("samples", samples, 1)
