@@ -125,8 +125,8 @@ def kt_probe(
     (``V(t) <= V(0)``).  At factors of 1000 and more B lies far outside the octahedron, the inputs reach
     hundreds of times the wheel limit and RK4 at dt = 0.01 s is far beyond its stable step: those trajectories
     amplify rounding, so their largest loads differ between engines (measured: 37.3 vs 48.4 at factor 1000,
-    fast mode) while the counts agree; at factors up to 100 both engines agree to 1e-15.  On the fast engine (default) every factor and eta combination runs in one kernel
-    call; ``engine="numpy"`` runs the plain simulator.
+    fast mode) while the counts agree; at factors up to 100 both engines agree to 1e-15.  On the fast engine
+    (default) every factor and eta combination runs in one kernel call; ``engine="numpy"`` runs the plain simulator.
     """
     samples = default_probe_samples() if samples is None else _check_int("samples", samples, 1)
     horizon = default_probe_horizon() if horizon is None else horizon
