@@ -151,3 +151,32 @@ def test_b_outside_raises_or_is_recorded_as_numpy_does():
     assert msgs[0] == msgs[1]
     a, b = simulate(ref, pose, outside="record", **kw), fastbatch.simulate_batch(ref, pose, outside="record", **kw)
     assert a.b_outside_steps[1] > 0 and np.array_equal(a.b_outside_steps, b.b_outside_steps)
+
+
+@pytest.mark.parametrize("name", ["mecanum", "kiwi", "x-drive", "irregular"])
+def test_any_base_fast_equals_numpy(name):
+    """A wheel layout (OmniBase): the ray-casting construction on P in the kernel equals raycast._base_core
+    under numpy's simulate(base=...): records, rim speeds and per-step statistics to rounding; B outside P
+    (k_t too large for one robot) recorded identically."""
+    from omniproof.model.base import PRESETS
+
+    base = PRESETS[name]
+    rng = np.random.default_rng(11)
+    n = 18
+    ref = random_reference(rng, n, eps=0.05, base=base, fill=0.8)
+    st = ref.evaluate(0.0)
+    pose0 = np.column_stack([st.x_r[0] + rng.normal(size=n), st.y_r[0] + rng.normal(size=n), rng.uniform(-3, 3, n)])
+    kt = kt_sec4(ref, pose0, eps=0.05, base=base)
+    kt[0] *= 1e4  # B leaves P for this robot: recorded (a load violation), as the Monte Carlo does
+    etas = dict(eta1=["tanh", "rational", "exp"] * 6, eta2="exp", eta3=["rational"] * 9 + ["tanh"] * 9)
+    kw = dict(base=base, kt=kt, dt=0.01, T=3.0, record_every=25, outside="record")
+    b = fastbatch.simulate_batch(ref, pose0, **etas, **kw)
+    for j in range(n):  # numpy takes one eta per slot: robot by robot
+        ej = {k: (v[j] if isinstance(v, list) else v) for k, v in etas.items()}
+        a = simulate(ref.select([j]), pose0[j], **ej, **{**kw, "kt": kt[j]})
+        assert b.wheel.shape[1] == base.n_wheels == a.wheel.shape[1]
+        for f in (*fastbatch.REC_FIELDS, "wheel", "max_load", "max_wheel_speed", "min_kx", "min_ky", "min_k_theta"):
+            x, y = getattr(a, f)[..., 0], getattr(b, f)[..., j]
+            assert np.allclose(x, y, rtol=REL, atol=1e-10), (name, j, f, np.max(np.abs(x - y)))
+        assert a.b_outside_steps[0] == b.b_outside_steps[j] and a.max_load_time[0] == b.max_load_time[j]
+    assert b.b_outside_steps[0] > 0 and np.all(np.isnan(b.V))

@@ -215,3 +215,20 @@ def test_cli_merge_bad_file_one_line_exit_2(tmp_path, capsys):
     assert main(["montecarlo", "--merge", str(path)]) == 2
     err = capsys.readouterr().err
     assert "must be a chunk summary" in err and err.count("\n") == 1
+
+
+def test_draw_equals_the_public_api_composition():
+    """draw_case's inlined drawing gives bit for bit what random_reference and initial_errors give."""
+    from omniproof.model.references import random_reference
+    from omniproof.simulation.closed_loop import initial_errors
+
+    for i in range(40):
+        c = mc.draw_case(2026, i)
+        rng = np.random.default_rng(np.random.SeedSequence(2026, spawn_key=(i,)))
+        for _ in range(5):  # V, d, eps, alpha, mu
+            rng.uniform()
+        ref = random_reference(rng, 1, V=c.V, d=c.d, eps=c.eps, n_terms=3, freq_range=(0.05, 1.0), fill=(0.1, 0.99))
+        for name in ("amplitude", "frequency", "phase", "offset"):
+            assert np.array_equal(getattr(ref, name), getattr(c.reference, name)), (i, name)
+        e = initial_errors(ref, c.pose0)
+        assert c.errors0 == (float(e.x_e[0]), float(e.y_e[0]), float(e.theta_e[0]))

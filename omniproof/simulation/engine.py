@@ -5,8 +5,10 @@ simulator, the reference implementation) plus ``engine``:
 
 * ``"auto"`` (default): the fast kernel (:func:`omniproof.simulation.fastbatch.simulate_batch`) when it can
   run the request (shipped etas by name, a :class:`~omniproof.model.references.SinusoidReference` of at most
-  :data:`~omniproof.simulation.fastbatch.KMAX` terms per coordinate), else the numpy path, and the result says
-  why (``SimResult.engine == "numpy"``, ``SimResult.engine_note``);
+  :data:`~omniproof.simulation.fastbatch.KMAX` terms per coordinate, the paper's robot or any
+  :class:`~omniproof.OmniBase` of at most :data:`~omniproof.simulation.fastbatch.NWMAX` wheels, outside
+  ``"raise"`` or ``"record"``, no ``wrap_heading``), else the numpy path, and the result says why
+  (``SimResult.engine == "numpy"``, ``SimResult.engine_note``);
 * ``"fast"``: the fast kernel or a ValueError saying why it cannot;
 * ``"numpy"``: the numpy path.
 

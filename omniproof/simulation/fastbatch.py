@@ -43,7 +43,7 @@ from ..util.validate import check_choice, check_positive
 from .closed_loop import SimResult, _check_pose0, _check_record_every, _check_steps, _n_robots, _require_reference
 from .fastsim import ETA_CODES, SMALL, _cos_m1, _em1_small, _eta_libm, _reanchor, _sgn, _sin_q, _tanh_small
 
-__all__ = ["G", "RESEED", "REC_FIELDS", "fast_etas", "simulate_batch", "warm_up"]
+__all__ = ["G", "KMAX", "NWMAX", "RESEED", "REC_FIELDS", "TRIG", "fast_etas", "simulate_batch", "warm_up"]
 
 #: Robots per group (SIMD lanes).
 G = 16
@@ -213,11 +213,8 @@ def _eta_lane(code, b, a, ea):
 
 
 @_inl
-def _law_lane(W, g, cst, wgt, rb, c1, c2, cw, c3, printed, first, flat):
-    """One RK4 stage of lane ``g`` at pose ``P + cst K`` with the reference rows ``rb``; ``K`` <- f, ``S`` += wgt f.
-
-    With ``first`` (stage 1, the state at the step point) it also stores the stage-1 values and statistics.
-    """
+def _prefix(W, g, cst, rb):
+    """Pose ``P + cst K`` of lane ``g``, cos/sin(theta) from the anchor, the errors (6), cos(theta_e), sinc."""
     x = W[_X * G + g] + cst * W[_KX * G + g]
     y = W[_Y * G + g] + cst * W[_KY * G + g]
     th = W[_TH * G + g] + cst * W[_KT * G + g]
@@ -235,9 +232,6 @@ def _law_lane(W, g, cst, wgt, rb, c1, c2, cw, c3, printed, first, flat):
     thr = W[(rb + 2) * G + g]
     cr = W[(rb + 3) * G + g]
     sr = W[(rb + 4) * G + g]
-    vxr = W[(rb + 5) * G + g]
-    vyr = W[(rb + 6) * G + g]
-    wr = W[(rb + 7) * G + g]
     dx = xr - x
     dy = yr - y
     xe = c * dx + s * dy
@@ -251,6 +245,36 @@ def _law_lane(W, g, cst, wgt, rb, c1, c2, cw, c3, printed, first, flat):
     sinc_l = (sr * c - cr * s) / te
     cte = cte_s if small else cte_l
     sinc = sinc_s if small else sinc_l
+    return c, s, xe, ye, te, cte, sinc, bad
+
+
+@_inl
+def _finish(W, g, c, s, vx, vy, om, wgt, b1, b2, b3, bad, f1, f2, f3, f4):
+    """Kinematics (1): ``K`` <- f, ``S`` += wgt f; the |errors| for the anchors; the libm flag."""
+    fx = c * vx - s * vy
+    fy = s * vx + c * vy
+    W[_KX * G + g] = fx
+    W[_KY * G + g] = fy
+    W[_KT * G + g] = om
+    W[_SX * G + g] = W[_SX * G + g] + wgt * fx
+    W[_SY * G + g] = W[_SY * G + g] + wgt * fy
+    W[_ST * G + g] = W[_ST * G + g] + wgt * om
+    W[_B1 * G + g] = b1
+    W[_B2 * G + g] = b2
+    W[_B3 * G + g] = b3
+    W[_BAD * G + g] = 1.0 if (bad | f1 | f2 | f3 | f4) else W[_BAD * G + g]
+
+
+@_inl
+def _law_lane(W, g, cst, wgt, rb, c1, c2, cw, c3, printed, first, flat):
+    """One RK4 stage of lane ``g`` (the paper's robot, law (15)) at pose ``P + cst K``, reference rows ``rb``.
+
+    With ``first`` (stage 1, the state at the step point) it also stores the stage-1 values and statistics.
+    """
+    c, s, xe, ye, te, cte, sinc, bad = _prefix(W, g, cst, rb)
+    vxr = W[(rb + 5) * G + g]
+    vyr = W[(rb + 6) * G + g]
+    wr = W[(rb + 7) * G + g]
     V = W[_VV * G + g]
     d = W[_DD * G + g]
     kt = W[_KTV * G + g]
@@ -271,63 +295,144 @@ def _law_lane(W, g, cst, wgt, rb, c1, c2, cw, c3, printed, first, flat):
     dP = _sgn(te) * (V - abs(vx) - abs(vy)) / d - wB
     sw = e3 * dP
     om = wB + sw
-    fx = c * vx - s * vy
-    fy = s * vx + c * vy
-    W[_KX * G + g] = fx
-    W[_KY * G + g] = fy
-    W[_KT * G + g] = om
-    W[_SX * G + g] = W[_SX * G + g] + wgt * fx
-    W[_SY * G + g] = W[_SY * G + g] + wgt * fy
-    W[_ST * G + g] = W[_ST * G + g] + wgt * om
-    W[_B1 * G + g] = b1
-    W[_B2 * G + g] = b2
-    W[_B3 * G + g] = b3
+    lb = (abs(ax) + abs(ay) + d * abs(wB)) / V
     f4 = False
     if first:
         e4, f4 = _eta_lane(c3, b3, W[_A4 * G + g], W[_E4 * G + g])
         f4 = f4 & printed
         kth = e4 * dP if printed else (sw / te if te != 0.0 else 0.0)
-        _store_first(W, g, xe, ye, te, vx, vy, om, sx, sy, kth, wB, ax, ay, V, d, kt)
-    W[_BAD * G + g] = 1.0 if (bad | f1 | f2 | f3 | f4) else W[_BAD * G + g]
-    _check_B(W, g, ax, ay, wB, V, d, flat)
+        load = (abs(vx) + abs(vy) + d * abs(om)) / V
+        dw = d * om
+        wheel = _fmax(_fmax(abs(vx - vy - dw), abs(vx + vy + dw)), _fmax(abs(vx + vy - dw), abs(vx - vy + dw)))
+        _store_first(W, g, xe, ye, te, vx, vy, om, sx, sy, kth, wB, load, wheel, lb, kt)
+    _finish(W, g, c, s, vx, vy, om, wgt, b1, b2, b3, bad, f1, f2, f3, f4)
+    _check_B(W, g, lb, flat)
+
+
+# --- a wheel layout (OmniBase): the construction of Sec. 3.2 on P = {u : |a_i . u| <= V_i} by ray casting -----
+#: Wheels a lane's base may have (rows beyond the base's are zero, which no ray, load or wheel speed sees).
+NWMAX = 8
 
 
 @_inl
-def _check_B(W, g, ax, ay, wB, V, d, flat):
+def _ray(BP, qx, qy, qw, k, s):
+    """``max(0, min over wheels with a_ik != 0 of (V_i - s sign(a_ik) a_i . Q) / |a_ik|)`` (OmniBase._ray)."""
+    t = np.inf
+    for i in range(NWMAX):
+        a = BP[i, k]
+        aq = BP[i, 0] * qx + BP[i, 1] * qy + BP[i, 2] * qw
+        ti = (BP[i, 3] - s * (1.0 if a > 0.0 else -1.0) * aq) / abs(a)
+        t = ti if (a != 0.0) & (ti < t) else t
+    return t if t > 0.0 else 0.0
+
+
+@_inl
+def _bload(BP, u0, u1, u2, col):
+    """``max_i |r_i . u|`` over the rows ``r_i`` in columns ``col..col+2`` of BP (load: scaled rows; wheels: A)."""
+    m = 0.0
+    for i in range(NWMAX):
+        v = abs(BP[i, col] * u0 + BP[i, col + 1] * u1 + BP[i, col + 2] * u2)
+        m = v if v > m else m
+    return m
+
+
+@_inl
+def _base_law(BP, xe, ye, te, ax, ay, wB, e1, e2, e3):
+    """Steps BC, CD, DE by ray casting from B (raycast._base_core with outside='record')."""
+    sgx = _sgn(xe)
+    sx = e1 * sgx * _ray(BP, ax, ay, wB, 0, sgx)
+    vx = ax + sx
+    sgy = _sgn(ye)
+    sy = e2 * sgy * _ray(BP, vx, ay, wB, 1, sgy)
+    vy = ay + sy
+    sgw = _sgn(te)
+    sw = e3 * sgw * _ray(BP, vx, vy, wB, 2, sgw)
+    return vx, vy, wB + sw, sx, sy, sw
+
+
+@_inl
+def _law_lane_base(W, g, cst, wgt, rb, c1, c2, c3, first, flat, BP):
+    """:func:`_law_lane` for a wheel layout (derived construction on its P)."""
+    c, s, xe, ye, te, cte, sinc, bad = _prefix(W, g, cst, rb)
+    vxr = W[(rb + 5) * G + g]
+    vyr = W[(rb + 6) * G + g]
+    wr = W[(rb + 7) * G + g]
+    kt = W[_KTV * G + g]
+    ax = vxr * cte
+    ay = vyr * cte
+    wB = wr + kt * (vxr * ye - vyr * xe) * sinc
+    b1 = abs(xe)
+    b2 = abs(ye)
+    b3 = abs(te)
+    e1, f1 = _eta_lane(c1, b1, W[_A1 * G + g], W[_E1 * G + g])
+    e2, f2 = _eta_lane(c2, b2, W[_A2 * G + g], W[_E2 * G + g])
+    e3, f3 = _eta_lane(c3, b3, W[_A3 * G + g], W[_E3 * G + g])
+    vx, vy, om, sx, sy, sw = _base_law(BP, xe, ye, te, ax, ay, wB, e1, e2, e3)
+    lb = _bload(BP, ax, ay, wB, 4)
+    if first:
+        kth = sw / te if te != 0.0 else 0.0
+        load = _bload(BP, vx, vy, om, 4)
+        wheel = _bload(BP, vx, vy, om, 0)
+        _store_first(W, g, xe, ye, te, vx, vy, om, sx, sy, kth, wB, load, wheel, lb, kt)
+    _finish(W, g, c, s, vx, vy, om, wgt, b1, b2, b3, bad, f1, f2, f3, False)
+    _check_B(W, g, lb, flat)
+
+
+@_jit
+def _stage_first(W, cst, wgt, rb, c1, c2, cw, c3, printed, flat, BP, use_base):
+    """Stage 1 (the state at the step point, with the stage-1 values) for every lane: one lane loop (SIMD).
+
+    A compiled function of its own: ``use_base`` is a run-time branch around the loops, never inside one.
+    """
+    if use_base:
+        for g in range(G):
+            _law_lane_base(W, g, cst, wgt, rb, c1, c2, c3, True, flat, BP)
+    else:
+        for g in range(G):
+            _law_lane(W, g, cst, wgt, rb, c1, c2, cw, c3, printed, True, flat)
+
+
+@_jit
+def _stage_rest(W, cst, wgt, rb, c1, c2, cw, c3, printed, flat, BP, use_base):
+    """Stages 2-4 for every lane (as :func:`_stage_first`, without the stage-1 values)."""
+    if use_base:
+        for g in range(G):
+            _law_lane_base(W, g, cst, wgt, rb, c1, c2, c3, False, flat, BP)
+    else:
+        for g in range(G):
+            _law_lane(W, g, cst, wgt, rb, c1, c2, cw, c3, printed, False, flat)
+
+
+@_inl
+def _check_B(W, g, lb, flat):
     """Keep the first stage (``flat = 4 k + stage``) at which B of eq. (11) is not inside (load_B >= 1)."""
-    lb = (abs(ax) + abs(ay) + d * abs(wB)) / V
     new = (lb >= 1.0) & (W[_OUTK * G + g] < 0.0)
     W[_OUTK * G + g] = flat if new else W[_OUTK * G + g]
     W[_OUTL * G + g] = lb if new else W[_OUTL * G + g]
 
 
 @_inl
-def _store_first(W, g, xe, ye, te, vx, vy, om, sx, sy, kth, wB, ax, ay, V, d, kt):
+def _store_first(W, g, xe, ye, te, vx, vy, om, sx, sy, kth, wB, load, wheel, lb, kt):
     """Stage-1 values and the per-step statistics, in closed_loop.simulate's floating-point order."""
-    dw = d * om
-    w1 = abs(vx - vy - dw)
-    w2 = abs(vx + vy + dw)
-    w3 = abs(vx + vy - dw)
-    w4 = abs(vx - vy + dw)
     W[_XE1 * G + g] = xe
     W[_YE1 * G + g] = ye
     W[_TE1 * G + g] = te
     W[_VX1 * G + g] = vx
     W[_VY1 * G + g] = vy
     W[_OM1 * G + g] = om
-    W[_LOAD1 * G + g] = (abs(vx) + abs(vy) + d * abs(om)) / V
+    W[_LOAD1 * G + g] = load
     W[_LYAP1 * G + g] = 0.5 * (xe * xe + ye * ye + te * te / kt)
     W[_KX1 * G + g] = sx / xe if xe != 0.0 else 0.0
     W[_KY1 * G + g] = sy / ye if ye != 0.0 else 0.0
     W[_KTH1 * G + g] = kth
     W[_WB1 * G + g] = wB
-    W[_LB1 * G + g] = (abs(ax) + abs(ay) + d * abs(wB)) / V
-    W[_WH1 * G + g] = _fmax(_fmax(w1, w2), _fmax(w3, w4))
+    W[_LB1 * G + g] = lb
+    W[_WH1 * G + g] = wheel
     W[_ER1 * G + g] = _fmax(_fmax(abs(xe), abs(ye)), abs(te))
 
 
 @_jit
-def _law_libm(W, g, x, y, th, rb, c1, c2, cw, c3, printed, first, flat):
+def _law_libm(W, g, x, y, th, rb, c1, c2, cw, c3, printed, first, flat, BP, use_base):
     """The law (15) with every function by libm (``_control_core`` verbatim) at pose ``(x, y, th)``, rows ``rb``.
 
     Returns ``(x', y', theta')``; stores ``|x_e|, |y_e|, |theta_e|`` and, with ``first``, the stage-1 values.
@@ -353,39 +458,51 @@ def _law_libm(W, g, x, y, th, rb, c1, c2, cw, c3, printed, first, flat):
     ax = vxr * cte
     ay = vyr * cte
     wB = wr + kt * (vxr * ye - vyr * xe) * sinc
-    dwB = d * wB if printed else d * abs(wB)
-    sx = _eta_libm(c1, abs(xe)) * (_sgn(xe) * (V - abs(ay) - dwB) - ax)
-    vx = ax + sx
-    sy = _eta_libm(c2, abs(ye)) * (_sgn(ye) * (V - abs(vx) - dwB) - ay)
-    vy = ay + sy
-    dP = _sgn(te) * (V - abs(vx) - abs(vy)) / d - wB
-    sw = _eta_libm(cw, abs(te)) * dP
-    om = wB + sw
     W[_B1 * G + g] = abs(xe)
     W[_B2 * G + g] = abs(ye)
     W[_B3 * G + g] = abs(te)
-    _check_B(W, g, ax, ay, wB, V, d, flat)
-    if first:
+    if use_base:
+        e1, e2, e3 = _eta_libm(c1, abs(xe)), _eta_libm(c2, abs(ye)), _eta_libm(c3, abs(te))
+        vx, vy, om, sx, sy, sw = _base_law(BP, xe, ye, te, ax, ay, wB, e1, e2, e3)
+        lb = _bload(BP, ax, ay, wB, 4)
+        kth = sw / te if te != 0.0 else 0.0
+        load = _bload(BP, vx, vy, om, 4)
+        wheel = _bload(BP, vx, vy, om, 0)
+    else:
+        dwB = d * wB if printed else d * abs(wB)
+        sx = _eta_libm(c1, abs(xe)) * (_sgn(xe) * (V - abs(ay) - dwB) - ax)
+        vx = ax + sx
+        sy = _eta_libm(c2, abs(ye)) * (_sgn(ye) * (V - abs(vx) - dwB) - ay)
+        vy = ay + sy
+        dP = _sgn(te) * (V - abs(vx) - abs(vy)) / d - wB
+        sw = _eta_libm(cw, abs(te)) * dP
+        om = wB + sw
+        lb = (abs(ax) + abs(ay) + d * abs(wB)) / V
         if printed:
             kth = _eta_libm(c3, abs(te)) * dP
         else:
             kth = sw / te if te != 0.0 else 0.0
-        _store_first(W, g, xe, ye, te, vx, vy, om, sx, sy, kth, wB, ax, ay, V, d, kt)
+        load = (abs(vx) + abs(vy) + d * abs(om)) / V
+        dw = d * om
+        wheel = _fmax(_fmax(abs(vx - vy - dw), abs(vx + vy + dw)), _fmax(abs(vx + vy - dw), abs(vx - vy + dw)))
+    _check_B(W, g, lb, flat)
+    if first:
+        _store_first(W, g, xe, ye, te, vx, vy, om, sx, sy, kth, wB, load, wheel, lb, kt)
     return c * vx - s * vy, s * vx + c * vy, om
 
 
 @_jit
-def _step_libm(W, g, h, c1, c2, cw, c3, printed, f0):
+def _step_libm(W, g, h, c1, c2, cw, c3, printed, f0, BP, use_base):
     """One RK4 step of lane ``g`` by :func:`_law_libm` (stage-1 values too); new pose to ``XN, YN, THN``."""
     x = W[_X * G + g]
     y = W[_Y * G + g]
     th = W[_TH * G + g]
     h2 = 0.5 * h
     a = (c1, c2, cw, c3, printed)
-    k1x, k1y, k1t = _law_libm(W, g, x, y, th, _R0, *a, True, f0)
-    k2x, k2y, k2t = _law_libm(W, g, x + h2 * k1x, y + h2 * k1y, th + h2 * k1t, _RH, *a, False, f0 + 1.0)
-    k3x, k3y, k3t = _law_libm(W, g, x + h2 * k2x, y + h2 * k2y, th + h2 * k2t, _RH, *a, False, f0 + 2.0)
-    k4x, k4y, k4t = _law_libm(W, g, x + h * k3x, y + h * k3y, th + h * k3t, _R1, *a, False, f0 + 3.0)
+    k1x, k1y, k1t = _law_libm(W, g, x, y, th, _R0, *a, True, f0, BP, use_base)
+    k2x, k2y, k2t = _law_libm(W, g, x + h2 * k1x, y + h2 * k1y, th + h2 * k1t, _RH, *a, False, f0 + 1.0, BP, use_base)
+    k3x, k3y, k3t = _law_libm(W, g, x + h2 * k2x, y + h2 * k2y, th + h2 * k2t, _RH, *a, False, f0 + 2.0, BP, use_base)
+    k4x, k4y, k4t = _law_libm(W, g, x + h * k3x, y + h * k3y, th + h * k3t, _R1, *a, False, f0 + 3.0, BP, use_base)
     h6 = h / 6.0
     W[_XN * G + g] = x + h6 * (((0.0 + k1x) + 2.0 * k2x) + 2.0 * k3x + k4x)
     W[_YN * G + g] = y + h6 * (((0.0 + k1y) + 2.0 * k2y) + 2.0 * k3y + k4y)
@@ -476,7 +593,7 @@ def _reanchor_etas(W, c1, c2, cw, c3, printed):
 
 @_jit
 def _group_steps(W, h, n0, n1, n_steps, c1, c2, cw, c3, printed, tol,
-                 rec, out, lanes, last_rec):  # fmt: skip
+                 rec, out, lanes, last_rec, BP, use_base):  # fmt: skip
     """Advance one group of ``G`` robots from step ``n0`` to ``n1`` (then the end state, when ``n1`` is the last)."""
     hr = 0.5 * h
     h2 = 0.5 * h
@@ -497,21 +614,17 @@ def _group_steps(W, h, n0, n1, n_steps, c1, c2, cw, c3, printed, tol,
             W[_ST * G + g] = 0.0
             W[_BAD * G + g] = 0.0
         f0 = 4.0 * n
-        for g in range(G):
-            _law_lane(W, g, 0.0, 1.0, _R0, c1, c2, cw, c3, printed, True, f0)
-        for g in range(G):
-            _law_lane(W, g, h2, 2.0, _RH, c1, c2, cw, c3, printed, False, f0 + 1.0)
-        for g in range(G):
-            _law_lane(W, g, h2, 2.0, _RH, c1, c2, cw, c3, printed, False, f0 + 2.0)
-        for g in range(G):
-            _law_lane(W, g, h, 1.0, _R1, c1, c2, cw, c3, printed, False, f0 + 3.0)
+        _stage_first(W, 0.0, 1.0, _R0, c1, c2, cw, c3, printed, f0, BP, use_base)
+        _stage_rest(W, h2, 2.0, _RH, c1, c2, cw, c3, printed, f0 + 1.0, BP, use_base)
+        _stage_rest(W, h2, 2.0, _RH, c1, c2, cw, c3, printed, f0 + 2.0, BP, use_base)
+        _stage_rest(W, h, 1.0, _R1, c1, c2, cw, c3, printed, f0 + 3.0, BP, use_base)
         for g in range(G):
             W[_XN * G + g] = W[_X * G + g] + h6 * W[_SX * G + g]
             W[_YN * G + g] = W[_Y * G + g] + h6 * W[_SY * G + g]
             W[_THN * G + g] = W[_TH * G + g] + h6 * W[_ST * G + g]
         for g in range(G):
             if W[_BAD * G + g] != 0.0:
-                _step_libm(W, g, h, c1, c2, cw, c3, printed, f0)
+                _step_libm(W, g, h, c1, c2, cw, c3, printed, f0, BP, use_base)
                 W[_NBAD * G + g] += 1.0
         _track(W, n, h, tol)
         if n % rec == 0:
@@ -531,24 +644,23 @@ def _group_steps(W, h, n0, n1, n_steps, c1, c2, cw, c3, printed, tol,
             W[_ST * G + g] = 0.0
             W[_BAD * G + g] = 0.0
         fT = 4.0 * n_steps
-        for g in range(G):
-            _law_lane(W, g, 0.0, 1.0, _R0, c1, c2, cw, c3, printed, True, fT)
+        _stage_first(W, 0.0, 1.0, _R0, c1, c2, cw, c3, printed, fT, BP, use_base)
         for g in range(G):
             if W[_BAD * G + g] != 0.0:
                 x, y, th = W[_X * G + g], W[_Y * G + g], W[_TH * G + g]
-                _law_libm(W, g, x, y, th, _R0, c1, c2, cw, c3, printed, True, fT)
+                _law_libm(W, g, x, y, th, _R0, c1, c2, cw, c3, printed, True, fT, BP, use_base)
         _track(W, n_steps, h, tol)
         _record(W, last_rec, out, lanes)
 
 
 @nb.njit(parallel=True, cache=True, error_model="numpy", boundscheck=False)
 def _kernel(WS, h, n0, n1, n_steps, codes, printed, tol, rec, out, lanes,
-            last_rec):  # fmt: skip
+            last_rec, BP, use_base):  # fmt: skip
     """Every group (rows of ``WS``) from step ``n0`` to ``n1``, groups in parallel."""
     for grp in nb.prange(WS.shape[0]):
         _group_steps(
             WS[grp], h, n0, n1, n_steps, codes[grp, 0], codes[grp, 1], codes[grp, 2], codes[grp, 3], printed, tol,
-            rec, out, lanes[grp], last_rec,
+            rec, out, lanes[grp], last_rec, BP, use_base,
         )  # fmt: skip
 
 
@@ -589,8 +701,8 @@ def fast_etas(eta="tanh", eta1=None, eta2=None, eta3=None, reference=None, **opt
     """
     if reference is not None and not isinstance(reference, SinusoidReference):
         return f"the reference is a {type(reference).__name__}; the kernel knows only SinusoidReference"
-    if options.get("base") is not None:
-        return "a wheel layout (base) runs the ray-casting law, which this kernel does not hold"
+    if options.get("base") is not None and options["base"].n_wheels > NWMAX:
+        return f"the base has {options['base'].n_wheels} wheels; the kernel holds at most {NWMAX}"
     if options.get("wrap_heading"):
         return "wrap_heading=True is not in this kernel"
     if options.get("outside", "raise") not in ("raise", "record"):
@@ -630,8 +742,8 @@ def simulate_batch(
     reference: SinusoidReference,
     pose0,
     *,
-    V,
-    d,
+    V=None,
+    d=None,
     kt,
     eta: str = "tanh",
     eta1: str | Sequence[str] | None = None,
@@ -654,9 +766,12 @@ def simulate_batch(
 
     Differences: each of ``eta1, eta2, eta3`` may also be a sequence of names, one per robot (any shipped
     combination per robot); a Python function is refused (ValueError naming it; :func:`fast_etas` tells in
-    advance, and :func:`omniproof.simulation.engine.simulate` falls back to numpy), and so are a ``base``,
-    ``wrap_heading=True`` and ``outside="scale"`` (not in this kernel).  ``outside`` is ``"raise"`` (B of eq. (11)
-    outside the octahedron at any RK4 stage raises the ValueError of simulate(), at the earliest such stage) or
+    advance, and :func:`omniproof.simulation.engine.simulate` falls back to numpy), and so are
+    ``wrap_heading=True``, ``outside="scale"`` and a base of more than :data:`NWMAX` wheels (not in this
+    kernel).  A ``base`` (:class:`omniproof.OmniBase`) runs the ray-casting construction of
+    :func:`omniproof.model.raycast._base_core` on its P, with its loads and rim speeds.  ``outside`` is
+    ``"raise"`` (B of eq. (11) outside P at any RK4 stage raises the ValueError of simulate(), at the earliest
+    such stage) or
     ``"record"`` (counted in ``b_outside_steps``).  The result's ``engine`` is ``"fast"``.  ``threads`` sets
     numba's thread count; ``block`` the steps per kernel call (progress).
     Results are bit-identical for any ``threads``, ``block`` and order of robots.
@@ -666,20 +781,33 @@ def simulate_batch(
     reference = _check_reference(reference)
     if not isinstance(reference, SinusoidReference):
         raise ValueError(f"reference must be a SinusoidReference for the fast kernel; got {type(reference).__name__}")
-    if base is not None or wrap_heading:
-        raise ValueError(
-            "the fast kernel runs the paper's robot (no base) without wrap_heading; use closed_loop.simulate"
-        )
+    if wrap_heading:
+        raise ValueError("the fast kernel runs without wrap_heading; use closed_loop.simulate")
     outside = check_choice("outside", outside, ("raise", "record"))
-    p0 = _check_pose0(pose0)
+    variant = check_choice("variant", variant, VARIANTS)
+    from ..model.raycast import check_target
     from ..util.validate import check_finite_array
 
-    V_in, d_in, kt_in = (check_finite_array(k, v) for k, v in (("V", V), ("d", d), ("kt", kt)))
-    n = _n_robots(reference, p0, V_in, d_in, kt_in)
-    Vv = np.ascontiguousarray(per_robot("V", V_in, n), dtype=float)
-    dv = np.ascontiguousarray(per_robot("d", d_in, n), dtype=float)
+    check_target(base, V, d, variant)
+    if base is not None and base.n_wheels > NWMAX:
+        raise ValueError(f"base must have at most {NWMAX} wheels for the fast kernel; got {base.n_wheels}")
+    p0 = _check_pose0(pose0)
+    kt_in = check_finite_array("kt", kt)
+    if base is None:
+        V_in, d_in = check_finite_array("V", V), check_finite_array("d", d)
+        n = _n_robots(reference, p0, V_in, d_in, kt_in)
+        Vv = np.ascontiguousarray(per_robot("V", V_in, n), dtype=float)
+        dv = np.ascontiguousarray(per_robot("d", d_in, n), dtype=float)
+    else:
+        n = _n_robots(reference, p0, kt_in)
+        Vv, dv = np.full(n, np.nan), np.full(n, np.nan)
     ktv = np.ascontiguousarray(per_robot("kt", kt_in, n), dtype=float)
-    variant = check_choice("variant", variant, VARIANTS)
+    BP = np.zeros((NWMAX, 8))
+    if base is not None:
+        nw = base.n_wheels
+        BP[:nw, 0:3] = np.asarray(base.matrix, dtype=float)
+        BP[:nw, 3] = np.asarray(base.limits, dtype=float)
+        BP[:nw, 4:7] = np.asarray(base._scaled, dtype=float)
     dt = check_positive("dt", dt)
     T = check_positive("T", T)
     tol = check_positive("tol", tol)
@@ -692,7 +820,7 @@ def simulate_batch(
         raise ValueError(
             f"reference must have at most {KMAX} terms per coordinate for the fast kernel; got {reference.n_terms}"
         )
-    _require_reference(reference, Vv, dv, eps, dt, n_steps)
+    _require_reference(reference, Vv, dv, eps, dt, n_steps, base)
     if threads is not None and (isinstance(threads, bool) or not 1 <= int(threads) <= nb.config.NUMBA_NUM_THREADS):
         raise ValueError(f"threads must be an integer in [1, {nb.config.NUMBA_NUM_THREADS}]; got {threads!r}")
     printed = variant == "printed"
@@ -705,7 +833,8 @@ def simulate_batch(
 
     pose = np.broadcast_to(p0, (n, 3))
     WS = np.zeros((ng, _NROW, G))
-    for row, vals in ((_X, pose[:, 0]), (_Y, pose[:, 1]), (_TH, pose[:, 2]), (_KTV, ktv), (_VV, Vv), (_DD, dv)):
+    lane_V, lane_d = (np.ones(n), np.ones(n)) if base is not None else (Vv, dv)  # unused with a base
+    for row, vals in ((_X, pose[:, 0]), (_Y, pose[:, 1]), (_TH, pose[:, 2]), (_KTV, ktv), (_VV, lane_V), (_DD, lane_d)):
         WS[:, row, :] = np.asarray(vals, dtype=float)[src]
     WS[:, (_THA, _RTA), :] = np.inf  # no anchors yet: the first evaluation runs by libm
     WS[:, (_A1, _A2, _A3, _A4), :] = -1.0
@@ -716,10 +845,10 @@ def simulate_batch(
     hr = 0.5 * dt
     ridx = src if reference.n_robots > 1 else np.zeros_like(src)
     K = reference.n_terms
-    for base, arr in ((_PA, reference.amplitude), (_PW, reference.frequency), (_PP, reference.phase)):
+    for row0, arr in ((_PA, reference.amplitude), (_PW, reference.frequency), (_PP, reference.phase)):
         block_rows = np.zeros((ng, 3, KMAX, G))
         block_rows[:, :, :K, :] = np.moveaxis(arr[:, ridx, :], (1, 2), (0, 3))  # (3, N, K) -> (ng, 3, K, G)
-        WS[:, base : base + 3 * KMAX, :] = block_rows.reshape(ng, 3 * KMAX, G)
+        WS[:, row0 : row0 + 3 * KMAX, :] = block_rows.reshape(ng, 3 * KMAX, G)
     a, w, ph = (WS[:, b : b + 3 * KMAX, :] for b in (_PA, _PW, _PP))
     WS[:, _PAW : _PAW + 3 * KMAX, :] = a * w
     WS[:, _PCR : _PCR + 3 * KMAX, :] = np.cos(w * hr)
@@ -744,7 +873,7 @@ def simulate_batch(
         for n0 in progress(starts, total=len(starts), desc=desc):
             n1 = min(n_steps, n0 + block)
             _kernel(WS, dt, n0, n1, n_steps, gcodes, printed, tol,
-                    record_every, out, lanes, m - 1)  # fmt: skip
+                    record_every, out, lanes, m - 1, BP, base is not None)  # fmt: skip
     finally:
         nb.set_num_threads(old)
         _KERNEL_LOCK.release()
@@ -774,8 +903,11 @@ def simulate_batch(
             _raise_outside((None,) * 7 + (lb,), k * dt + (0.0, 0.5 * dt, 0.5 * dt, dt)[st])
     rec = {k: out[:, i, :] for i, k in enumerate(REC_FIELDS)}
     vx, vy, w = rec["vx"], rec["vy"], rec["omega"]
-    dw = dv * w
-    wheel = np.stack([vx - vy - dw, vx + vy + dw, vx + vy - dw, vx - vy + dw], axis=1)
+    if base is None:
+        dw = dv * w
+        wheel = np.stack([vx - vy - dw, vx + vy + dw, vx + vy - dw, vx - vy + dw], axis=1)
+    else:
+        wheel = np.moveaxis(base.wheel_speeds(vx, vy, w), 0, 1)
     last = per(_LAST)
     ttol = np.where(last >= n_steps, np.nan, (last + 1) * dt)
     label = _eta_name(eta) if eta1 is None and eta2 is None and eta3 is None else "custom"
@@ -802,6 +934,7 @@ def simulate_batch(
         tol=tol,
         n_steps=n_steps,
         record_every=record_every,
+        base=base,
         outside=outside,
         b_outside_steps=per(_NBOUT).astype(np.int64),
         engine="fast",
@@ -815,4 +948,7 @@ def warm_up() -> float:
     t0 = time.perf_counter()
     for variant in VARIANTS:
         simulate_batch(sec4_reference(), (-0.5, 0.2, 0.0), V=2.0, d=0.7, kt=1.6e-4, variant=variant, dt=1e-2, T=2e-2)
+    from ..model.base import OmniBase
+
+    simulate_batch(sec4_reference(), (-0.5, 0.2, 0.0), base=OmniBase.mecanum(0.4, 0.3, 2.0), kt=1.6e-4, dt=1e-2, T=2e-2)
     return time.perf_counter() - t0

@@ -52,8 +52,9 @@ from typing import Any
 import numpy as np
 
 from ..model.controller import VARIANTS
+from ..model.error_model import tracking_errors_core
 from ..model.gains import kt_closed_form, kt_from_bound
-from ..model.references import SinusoidReference, random_reference
+from ..model.references import SinusoidReference
 from ..util import config
 from ..util.progress import progress
 from ..util.validate import check_choice, check_int, check_positive
@@ -416,7 +417,16 @@ def _draw(seed: int, index: int, kt_rule: str, kt_factor: float) -> Case:
     mu = float(rng.uniform(*RANGES["mu"][:2]))
     lo_f, hi_f = RANGES["fill"][:2]
     lo_w, hi_w = RANGES["frequency"][:2]
-    ref = random_reference(rng, 1, V=V, d=d, eps=eps, n_terms=3, freq_range=(lo_w, hi_w), fill=(lo_f, hi_f))
+    # random_reference(rng, 1, V=V, d=d, eps=eps, n_terms=3, freq_range=(lo_w, hi_w), fill=(lo_f, hi_f)) without
+    # its validation: the same draws and arithmetic (test_draw_equals_the_public_api_composition)
+    f = rng.uniform(lo_f, hi_f, size=1)
+    amp = rng.normal(size=(3, 1, 3))
+    freq = rng.uniform(lo_w, hi_w, size=(3, 1, 3))
+    phase = rng.uniform(0.0, 2.0 * math.pi, size=(3, 1, 3))
+    offset = 1.0 * rng.normal(size=(3, 1))
+    S = np.sum(np.abs(amp * freq), axis=-1)
+    raw = (math.sqrt(2.0) * np.hypot(S[0], S[1]) + np.array([d]) * S[2]) / np.array([V])
+    ref = SinusoidReference(amp * (f * (1.0 - np.array([eps])) / raw)[None, :, None], freq, phase, offset)
     r = logu(*RANGES["position_error"][:2])
     phi = float(rng.uniform(0.0, 2.0 * math.pi))
     xe, ye = r * math.cos(phi), r * math.sin(phi)
@@ -428,7 +438,7 @@ def _draw(seed: int, index: int, kt_rule: str, kt_factor: float) -> Case:
     th = float(s0.theta_r[0]) - te
     c, s = math.cos(th), math.sin(th)
     pose0 = (float(s0.x_r[0]) - (c * xe - s * ye), float(s0.y_r[0]) - (s * xe + c * ye), th)
-    e = initial_errors(ref, pose0)
+    e = tracking_errors_core(np.array([pose0[0]]), np.array([pose0[1]]), np.array([th]), s0.x_r, s0.y_r, s0.theta_r)
     errors0 = (float(e.x_e[0]), float(e.y_e[0]), float(e.theta_e[0]))
     kt = kt_factor * _kt(kt_rule, errors0, d, eps, alpha, mu)
     e1, e2, e3 = ETA_COMBOS[index % len(ETA_COMBOS)]
