@@ -180,3 +180,32 @@ def test_any_base_fast_equals_numpy(name):
             assert np.allclose(x, y, rtol=REL, atol=1e-10), (name, j, f, np.max(np.abs(x - y)))
         assert a.b_outside_steps[0] == b.b_outside_steps[j] and a.max_load_time[0] == b.max_load_time[j]
     assert b.b_outside_steps[0] > 0 and np.all(np.isnan(b.V))
+
+
+def test_cli_engine_option_and_reproduce_reports_the_engine(capsys, monkeypatch, tmp_path):
+    """montecarlo --engine numpy runs the plain simulator (same counts); reproduce --json names its engine and
+    notes a numpy fallback on stderr."""
+    import json
+
+    from omniproof.cli import main
+    from omniproof.simulation import sec4
+
+    argv = ["montecarlo", "--samples", "6", "--horizon", "1", "--json"]
+    assert main(argv) == 0
+    fast = json.loads(capsys.readouterr().out)
+    assert main([*argv, "--engine", "numpy"]) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert (fast["engine"], plain["engine"]) == ("fast", "numpy")
+    assert fast["violations"] == plain["violations"] and fast["worst"]["index"] == plain["worst"]["index"]
+    assert main(["reproduce", "--fast", "--json", "--out", str(tmp_path)]) == 0
+    assert json.loads(capsys.readouterr().out)["engine"] == {"path": "fast", "note": None}
+    real = sec4.simulate
+    monkeypatch.setattr(sec4, "simulate", lambda *a, **k: real(*a, **k, engine="auto", eta3=lambda x: x / (1 + x)))
+    sec4._run_cached.cache_clear()
+    try:
+        assert main(["reproduce", "--fast", "--json", "--out", str(tmp_path)]) == 0
+        cap = capsys.readouterr()
+        assert "note: numpy path: eta3 is a Python function" in cap.err
+        assert json.loads(cap.out)["engine"]["path"] == "numpy"
+    finally:
+        sec4._run_cached.cache_clear()

@@ -26,6 +26,7 @@ from ..model.controller import VARIANTS
 from ..simulation.kt_probe import default_probe_horizon, default_probe_samples, kt_probe
 from ..simulation.montecarlo import (
     DT,
+    ENGINES,
     KT_RULES,
     PROBE_FACTORS,
     default_horizon,
@@ -123,6 +124,7 @@ def _common(args: argparse.Namespace) -> dict:
         horizon=args.horizon,
         dt=DT if args.dt is None else args.dt,
         kt_rule=args.kt_rule or "closed-form",
+        engine=args.engine or "fast",
     )
 
 
@@ -252,6 +254,14 @@ def add_cli(sub: argparse._SubParsersAction) -> None:
         "--kt-rule",
         choices=KT_RULES,
         help="k_t by the closed form after (13) (eq. 14) or by (13) as printed, solved (default: closed-form)",
+    )
+    _OPTIONS.add(
+        g,
+        both,
+        "--engine",
+        choices=ENGINES,
+        help="simulator: the compiled kernel (fast) or the plain numpy reference (numpy); they agree to rounding "
+        "(default: fast)",
     )
     _OPTIONS.add(g, both, "--fast", action="store_true", help="fast-mode sizes (same code and checks)")
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from dataclasses import asdict
 
 from ..model.controller import VARIANTS
@@ -33,10 +34,13 @@ def _cmd(args: argparse.Namespace) -> int:
     from ..report.plotting.simulation import save_sec4_figures
 
     res = run_sec4(eta=args.eta, variant=args.variant)
+    if res.engine_note:  # the fast kernel could not run it: say so, the numbers come from the numpy path
+        print(f"omniproof reproduce: note: {res.engine_note}", file=sys.stderr)
     s = summarize(res)
     figures = save_sec4_figures(res, args.out)
     if args.json:
         out = s.to_dict()
+        out["engine"] = {"path": res.engine, "note": res.engine_note}
         out["figures"] = figures
         out["setup"] = asdict(SEC4) | {"pose0": list(SEC4.pose0)}
         print(json.dumps(out, indent=2))

@@ -21,6 +21,15 @@ too far (the first step of every robot).  The reference of each lane is advanced
 libm every :data:`RESEED` points, exactly as :class:`omniproof.model.references.ReferenceStepper` does.
 A group holds robots of one eta combination (its codes are per group, uniform across its lanes).
 
+A wheel layout (:class:`omniproof.OmniBase`, up to :data:`NWMAX` wheels) runs the construction of Sec. 3.2
+on its polytope ``P = {u : |a_i . u| <= V_i}`` by ray casting, exactly as
+:func:`omniproof.model.raycast._base_core` does, with its loads ``max_i |a_i . u| / V_i`` and rim speeds.
+
+Compilation: one specialisation of each function, cached on disk (``cache=True``; about a minute cold on this
+machine, then well under a second).  numba keys a cache by the file of the cached function only: the series
+helpers inlined from :mod:`omniproof.simulation.fastsim` are not tracked, so after editing them delete
+``omniproof/simulation/__pycache__/*.nb[ic]``.
+
 Agreement with the numpy simulator: to rounding (about 1e-14 in the pose over a 60 s trajectory; tests
 ``tests/test_fastbatch.py`` pin trajectories, per-robot statistics and campaign statistics case by case).
 Results do not depend on thread count, block size or the order and grouping of robots (bit-identical).
