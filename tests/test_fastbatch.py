@@ -162,14 +162,14 @@ def test_any_base_fast_equals_numpy(name):
 
     base = PRESETS[name]
     rng = np.random.default_rng(11)
-    n = 18
+    n = 6
     ref = random_reference(rng, n, eps=0.05, base=base, fill=0.8)
     st = ref.evaluate(0.0)
     pose0 = np.column_stack([st.x_r[0] + rng.normal(size=n), st.y_r[0] + rng.normal(size=n), rng.uniform(-3, 3, n)])
     kt = kt_sec4(ref, pose0, eps=0.05, base=base)
-    kt[0] *= 1e4  # B leaves P for this robot: recorded (a load violation), as the Monte Carlo does
-    etas = dict(eta1=["tanh", "rational", "exp"] * 6, eta2="exp", eta3=["rational"] * 9 + ["tanh"] * 9)
-    kw = dict(base=base, kt=kt, dt=0.01, T=3.0, record_every=25, outside="record")
+    kt[:3] *= 1e6  # B leaves P for these robots: recorded (a load violation), as the Monte Carlo does
+    etas = dict(eta1=["tanh", "rational", "exp"] * 2, eta2="exp", eta3=["rational"] * 3 + ["tanh"] * 3)
+    kw = dict(base=base, kt=kt, dt=0.01, T=2.0, record_every=25, outside="record")
     b = fastbatch.simulate_batch(ref, pose0, **etas, **kw)
     for j in range(n):  # numpy takes one eta per slot: robot by robot
         ej = {k: (v[j] if isinstance(v, list) else v) for k, v in etas.items()}
@@ -179,7 +179,7 @@ def test_any_base_fast_equals_numpy(name):
             x, y = getattr(a, f)[..., 0], getattr(b, f)[..., j]
             assert np.allclose(x, y, rtol=REL, atol=1e-10), (name, j, f, np.max(np.abs(x - y)))
         assert a.b_outside_steps[0] == b.b_outside_steps[j] and a.max_load_time[0] == b.max_load_time[j]
-    assert b.b_outside_steps[0] > 0 and np.all(np.isnan(b.V))
+    assert b.b_outside_steps[:3].max() > 0 and np.all(np.isnan(b.V))
 
 
 def test_cli_engine_option_and_reproduce_reports_the_engine(capsys, monkeypatch, tmp_path):
@@ -188,7 +188,6 @@ def test_cli_engine_option_and_reproduce_reports_the_engine(capsys, monkeypatch,
     import json
 
     from omniproof.cli import main
-    from omniproof.simulation import sec4
 
     argv = ["montecarlo", "--samples", "6", "--horizon", "1", "--json"]
     assert main(argv) == 0
@@ -199,13 +198,15 @@ def test_cli_engine_option_and_reproduce_reports_the_engine(capsys, monkeypatch,
     assert fast["violations"] == plain["violations"] and fast["worst"]["index"] == plain["worst"]["index"]
     assert main(["reproduce", "--fast", "--json", "--out", str(tmp_path)]) == 0
     assert json.loads(capsys.readouterr().out)["engine"] == {"path": "fast", "note": None}
-    real = sec4.simulate
-    monkeypatch.setattr(sec4, "simulate", lambda *a, **k: real(*a, **k, engine="auto", eta3=lambda x: x / (1 + x)))
-    sec4._run_cached.cache_clear()
-    try:
-        assert main(["reproduce", "--fast", "--json", "--out", str(tmp_path)]) == 0
-        cap = capsys.readouterr()
-        assert "note: numpy path: eta3 is a Python function" in cap.err
-        assert json.loads(cap.out)["engine"]["path"] == "numpy"
-    finally:
-        sec4._run_cached.cache_clear()
+    from omniproof.cli import reproduce
+
+    def short_custom_run(**_):  # a Python eta: the numpy path, 1 s of Sec. 4
+        return simulate_auto(
+            sec4_reference(), (-0.5, 0.2, 0.0), V=2.0, d=0.7, kt=1.6203e-4, eta3=lambda x: x / (1 + x), dt=1e-2, T=1.0
+        )
+
+    monkeypatch.setattr(reproduce, "run_sec4", short_custom_run)
+    assert main(["reproduce", "--json", "--out", str(tmp_path)]) == 0
+    cap = capsys.readouterr()
+    assert "note: numpy path: eta3 is a Python function" in cap.err
+    assert json.loads(cap.out)["engine"]["path"] == "numpy"

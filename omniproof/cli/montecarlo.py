@@ -287,7 +287,8 @@ def add_cli(sub: argparse._SubParsersAction) -> None:
         const="local",
         metavar="ADDRESS",
         help="run the chunks as Dask tasks: on a local cluster (no ADDRESS) or on the scheduler at ADDRESS "
-        "(tcp://host:8786); the same JSON as the serial run plus a 'dask' entry; needs omniproof[dask]",
+        "(tcp://host:8786); the same JSON as the serial run plus a 'dask' entry; needs omniproof[dask] "
+        "(default: off, the chunks run here one after the other)",
     )
 
     k = p.add_argument_group("--kt-probe only")
