@@ -47,7 +47,7 @@ import numpy as np
 
 from ..model.controller import VARIANTS
 from ..model.references import SinusoidReference, per_robot
-from ..util.progress import progress
+from ..util.progress import progress, progress_enabled
 from ..util.validate import check_choice, check_positive
 from .closed_loop import SimResult, _check_pose0, _check_record_every, _check_steps, _n_robots, _require_reference
 from .fastsim import ETA_CODES, SMALL, _cos_m1, _em1_small, _eta_libm, _reanchor, _sgn, _sin_q, _tanh_small
@@ -773,7 +773,7 @@ def simulate_batch(
     outside: str = "raise",
     threads: int | None = None,
     desc: str = "fast kernel",
-    block: int = 200,
+    block: int | None = None,
 ) -> SimResult:
     """:func:`omniproof.simulation.closed_loop.simulate` on the fast kernel: same arguments, same :class:`SimResult`.
 
@@ -786,7 +786,8 @@ def simulate_batch(
     ``"raise"`` (B of eq. (11) outside P at any RK4 stage raises the ValueError of simulate(), at the earliest
     such stage) or
     ``"record"`` (counted in ``b_outside_steps``).  The result's ``engine`` is ``"fast"``.  ``threads`` sets
-    numba's thread count; ``block`` the steps per kernel call (progress).
+    numba's thread count (at most one per group of 16 robots); ``block`` the steps per kernel call (default:
+    all, or about 50 calls when a progress bar shows).
     Results are bit-identical for any ``threads``, ``block`` and order of robots.
     """
     from .closed_loop import _check_reference, _eta_name, _raise_outside
@@ -877,10 +878,14 @@ def simulate_batch(
         rec_steps.append(n_steps)
     m = len(rec_steps)
     out = np.full((m, _NREC, n), np.nan)
+    # steps per kernel call: all at once unless a progress bar shows (then about 50 calls); a launch of the
+    # parallel kernel costs milliseconds on a loaded machine, and more threads than groups only wait
+    if block is None:
+        block = -(-n_steps // 50) if progress_enabled() else n_steps
     block = max(1, int(block))
     _KERNEL_LOCK.acquire()
     old = nb.get_num_threads()
-    nb.set_num_threads(old if threads is None else int(threads))
+    nb.set_num_threads(min(old if threads is None else int(threads), ng))
     try:
         starts = range(0, n_steps, block)
         for n0 in progress(starts, total=len(starts), desc=desc):
