@@ -67,19 +67,49 @@ def test_bench_seed_and_threads_checked_first(capsys):
     assert "threads must be an integer in [1, " in capsys.readouterr().err
 
 
-def test_bench_proofs_prints_seconds_per_proof(capsys):
-    """`bench --proofs --json` times every z3 obligation (figures only; no speed is asserted)."""
+def test_bench_proofs_prints_seconds_per_proof(capsys, monkeypatch):
+    """`bench --proofs --json` times the obligations the claim checks ask, for z3 and cvc5 (figures only; no
+    speed is asserted).  Here only the chain claims of Sec. 3.2 run, to keep the test short."""
     import json
 
+    from omniproof.claims import obligations
     from omniproof.cli import main
 
+    chain_ids = [f"eq13-chain-{n}" for n in range(1, 7)] + ["eq13-B-inside"]
+    monkeypatch.setattr(obligations, "solver_claim_ids", lambda: chain_ids)
     assert main(["bench", "--proofs", "--repeat", "1", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["obligations"] == len(out["timings"]) >= 40
-    assert out["seconds_per_proof"] > 0
+    assert out["obligations"] == len(out["timings"]) >= 12
+    assert out["seconds_per_proof"] > 0 and out["cvc5_total_median_seconds"] > 0
     assert {t["status"] for t in out["timings"]} <= {"proved", "counterexample"}
-    chain = [t for t in out["timings"] if t["group"].startswith("eq13 chain") and "without" not in t["name"]]
+    assert {t["cvc5"] for t in out["timings"]} <= {"proved", "counterexample", "unknown"}
+    assert {t["group"] for t in out["timings"]} <= set(chain_ids)
+    chain = [t for t in out["timings"] if t["name"].startswith("chain-") and "without" not in t["name"]]
     assert chain and all(t["status"] == "proved" for t in chain)
+    assert all(t["cvc5_median_seconds"] >= 0 for t in out["timings"])
+    assert main(["bench", "--proofs", "--repeat", "1"]) == 0
+    assert "cvc5" in capsys.readouterr().out
+
+
+def test_bench_proofs_lists_every_obligation_that_verify_runs(claim_result):
+    """The obligations `bench --proofs` derives (asked while the solver claims run) are exactly those in the
+    claims' data.obligations over every claim of `verify`; simulation and sampling claims ask none."""
+    from omniproof.claims import registry
+    from omniproof.claims.obligations import NO_SOLVER_METHODS, obligation_table, solver_claim_ids
+    from omniproof.cli.bench import verify_obligations
+
+    every = [claim_result(cid) for cid in registry()]
+    in_verify = {(p.name, p.smt2) for r in every for p in r.proofs}
+    listed = verify_obligations(results=[claim_result(cid) for cid in solver_claim_ids()])
+    from_bench = {(rec.name, rec.result.smt2) for rec in obligation_table(claim_result(c) for c in solver_claim_ids())}
+    assert len(listed) == len(from_bench) and from_bench == in_verify
+    assert {ob.name for _, ob in listed} == {name for name, _ in in_verify}
+    for r in every:
+        assert {o["name"] for o in r.data.get("obligations", [])} == {p.name for p in r.proofs}, r.id
+        if r.method in NO_SOLVER_METHODS:
+            assert not r.asked and not r.proofs, r.id
+        if r.method == "solver proof":
+            assert r.proofs, r.id
 
 
 def test_bench_proofs_rejects_bad_repeat(capsys):

@@ -105,7 +105,7 @@ def test_eq13_chain_5_fails_without_alpha_positive():
     T = chain.chain_terms(v)
     hyps = [v.V > 0, v.d > 0, v.kt > 0, v.s0 >= 0, v.s0 * v.s0 == v.V0, v.alpha >= 0]
     hyps.append(v.kt * (2 * v.d * v.s0 + v.alpha) == v.mu * v.eps)
-    r = prove("chain-5-alpha0", z3.And(*hyps, z3.Not(T[4] < T[5])), _VARS, timeout_ms=10_000)
+    r = prove("chain-5-alpha0", hypotheses=hyps, conclusion=T[4] < T[5], variables=_VARS, timeout_ms=10_000)
     assert r.status == "counterexample"
     assert r.values["alpha"] == 0
 
@@ -113,7 +113,8 @@ def test_eq13_chain_5_fails_without_alpha_positive():
 def test_eq13_chain_6_fails_for_mu_one():
     v = _V
     T = chain.chain_terms(v)
-    r = prove("chain-6-mu1", z3.And(v.eps > 0, v.eps < 1, v.mu == 1, z3.Not(T[5] < 1)), _VARS, timeout_ms=10_000)
+    hyps = [v.eps > 0, v.eps < 1, v.mu == 1]
+    r = prove("chain-6-mu1", hypotheses=hyps, conclusion=T[5] < 1, variables=_VARS, timeout_ms=10_000)
     assert r.status == "counterexample"
     assert 1 - r.values["eps"] + r.values["mu"] * r.values["eps"] >= 1
 
@@ -122,7 +123,8 @@ def test_eq13_chain_4_fails_if_V_increases():
     v = _V
     T = chain.chain_terms(v)
     hyps = [v.V > 0, v.d > 0, v.kt > 0, v.r >= 0, v.r * v.r == 4 * v.Vt, v.s0 >= 0, v.s0 * v.s0 == v.V0]
-    r = prove("chain-4-Vup", z3.And(*hyps, v.Vt > v.V0, z3.Not(T[3] <= T[4])), _VARS, timeout_ms=10_000)
+    hyps.append(v.Vt > v.V0)
+    r = prove("chain-4-Vup", hypotheses=hyps, conclusion=T[3] <= T[4], variables=_VARS, timeout_ms=10_000)
     assert r.status == "counterexample"
 
 

@@ -65,7 +65,8 @@ def test_corrected_claims_name_the_derived_form(claim_result, cid):
 
 def test_eq2_eq3_both_directions_proved(claim_result):
     obl = claim_result("eq2-eq3").data["obligations"]
-    assert {k: v["status"] for k, v in obl.items()} == {"eq2=>eq3": "proved", "eq3=>eq2": "proved"}
+    assert {o["name"]: o["z3"] for o in obl} == {"eq2=>eq3": "proved", "eq3=>eq2": "proved"}
+    assert all(o["hypotheses_sat"] is True and o["cvc5"] in ("proved", "unknown") for o in obl)
     assert claim_result("eq2-eq3").data["identity_ok"] is True
 
 
@@ -82,7 +83,7 @@ def test_eq5_counterexample_replays_independently(claim_result):
     robot = float(octahedron_load(m["v_x"], m["v_y"], m["omega"], V=m["V"], d=m["d"]))
     eq12 = float(octahedron_load(m["v_xr"] * c, m["v_yr"] * c, m["omega_r"], V=m["V"], d=m["d"]))
     assert robot <= 1 - m["eps"] < eq12
-    assert res.data["obligations"]["eq5ref=>eq12"]["status"] == "proved"
+    assert {o["name"]: o["z3"] for o in res.data["obligations"]}["eq5ref=>eq12"] == "proved"
 
 
 def test_sec23_desired_values_mismatch(claim_result):

@@ -135,8 +135,8 @@ def test_inside_sampling_uses_at_least_1e4_samples(claim_result):
 def test_solver_claims_carry_their_obligations(claim_result):
     for cid in ("eq15-inside", "eq15-ktheta", "eq15-printed-inside", "sec3.2-gains-positive"):
         obl = claim_result(cid).data["obligations"]
-        assert obl and all({"name", "status", "seconds"} <= set(o) for o in obl)
-        assert "solver s" in claim_result(cid).details
+        assert obl and all({"name", "z3", "cvc5", "hypotheses_sat", "seconds"} <= set(o) for o in obl)
+        assert "cvc5 s" in claim_result(cid).details
 
 
 # --------------------------------------------------------------------------------------------------

@@ -45,10 +45,13 @@ def test_claim_verdict(claim_result, cid, verdict):
 
 @pytest.mark.parametrize("cid", [c for c in EXPECTED if c not in {"sec4-kt"}])
 def test_claim_reports_solver_times(claim_result, cid):
+    """Each obligation of the claim carries both solvers' answers and seconds (issue 11)."""
     r = claim_result(cid)
-    times = r.data["solver_seconds"]
-    assert times and all(isinstance(t, float) and t >= 0 for t in times.values())
-    assert "solver s" in r.details
+    obl = r.data["obligations"]
+    assert obl and all({"name", "z3", "cvc5", "hypotheses_sat", "seconds"} <= set(o) for o in obl)
+    for o in obl:
+        assert {"z3", "cvc5"} <= set(o["seconds"]) and all(t >= 0 for t in o["seconds"].values())
+    assert "z3 s" in r.details and "cvc5 s" in r.details
 
 
 def test_eq14_counterexample_replays(claim_result):

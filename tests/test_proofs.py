@@ -92,10 +92,10 @@ def test_bad_lemma_names_and_variants_are_rejected():
 def test_obligations_markdown_escapes_absolute_values():
     from omniproof.proofs.smt import ProofResult, obligations_markdown
 
-    md = obligations_markdown([ProofResult("lemma", "|v_x| + |v_y| <= V", "proved", 0.00123)])
-    row = md.splitlines()[2]
-    assert row == "| `lemma` | \\|v_x\\| + \\|v_y\\| <= V | proved | 0.0012 |"
-    assert row.replace("\\|", "").count("|") == 5
+    r = ProofResult("lemma", "|v_x| + |v_y| <= V", "proved", 0.00123, hypotheses_sat=True, cvc5="proved")
+    row = obligations_markdown([r]).splitlines()[2]
+    assert row == "| `lemma` | \\|v_x\\| + \\|v_y\\| <= V | proved | proved | sat | 0.0012 | 0.0000 |"
+    assert row.replace("\\|", "").count("|") == 8
 
 
 def test_prove_takes_hypotheses_and_conclusion():
@@ -108,5 +108,5 @@ def test_prove_takes_hypotheses_and_conclusion():
     assert prove("pos-square", hypotheses=[x > 1], conclusion=x * x > 1, variables={"x": x}).proved
     res = prove("not-monotone", hypotheses=[x > -2], conclusion=x * x > 1, variables={"x": x})
     assert res.status == "counterexample" and -2 < res.values["x"] and res.values["x"] ** 2 <= 1
-    with pytest.raises(ValueError, match="give either violation, or hypotheses and conclusion"):
-        prove("both", x > 0, {"x": x}, hypotheses=[x > 0], conclusion=x > 0)
+    with pytest.raises(TypeError):
+        prove("positional", x > 0, {"x": x})  # the single-violation form is gone: hypotheses are always known

@@ -92,3 +92,8 @@ def test_verify_json_and_report(tmp_path, capsys):
     assert "| [eq15-printed-inside]" in text and "**Counterexample**" in text
     assert (tmp_path / "fig2_octahedron.png").stat().st_size > 1000
     assert (tmp_path / "fig3_trajectory_errors.png").stat().st_size > 1000
+    index = json.loads((tmp_path / "smt" / "index.json").read_text())
+    # obligations the check asked but other claims (not run here) rest on are listed with claim None
+    assert {e["claim"] for e in index} == {"eq15-printed-inside", None}
+    assert all(e["asked_by"] == ["eq15-printed-inside"] for e in index)
+    assert all((tmp_path / "smt" / e["file"]).exists() for e in index)

@@ -31,9 +31,11 @@ from __future__ import annotations
 import importlib
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
+
+from ..proofs.smt import Obligation, ProofResult, collect, solver_summary, unique_results
 
 __all__ = [
     "VERDICTS",
@@ -75,6 +77,8 @@ class Outcome:
         (and for the printed form of ``corrected`` ones when it has one).
     data : dict
         Numbers the check measured (kept in the JSON output).
+    proofs : tuple of ProofResult
+        The solver obligations the verdict rests on (``data["obligations"]`` is their JSON form).
     """
 
     verdict: str
@@ -83,6 +87,7 @@ class Outcome:
     corrected: str | None = None
     counterexample: dict[str, Any] | None = None
     data: dict[str, Any] = field(default_factory=dict)
+    proofs: tuple[ProofResult, ...] = ()
 
     def __post_init__(self) -> None:
         if self.verdict not in VERDICTS:
@@ -98,14 +103,36 @@ def decide(
     counterexample: dict[str, Any] | None = None,
     details: str = "",
     data: dict[str, Any] | None = None,
+    obligations: Sequence[ProofResult] | None = None,
 ) -> Outcome:
     """Turn computed truth values into a verdict.
 
     ``printed_holds`` True -> verified.  False -> corrected when a derived form was checked and holds
     (``corrected_holds`` True, with ``corrected`` naming it), else refuted (a counterexample is then
     required).  None (undecided) -> inconclusive.
+
+    ``obligations``: every solver obligation the check used (required for a solver proof).  By the rule of
+    :func:`omniproof.proofs.smt.solver_status`, a disagreement between z3 and cvc5 or a vacuous proof in any
+    of them makes the verdict inconclusive, whatever the truth values say; the evidence line then starts
+    with the reason, otherwise it ends with who decided what (:attr:`SolverSummary.note`).  They are kept
+    in ``data["obligations"]`` ({name, z3, cvc5, hypotheses_sat, seconds, ...} each) and
+    ``data["solvers"]`` (the counts).
     """
     data = dict(data or {})
+    proofs: tuple[ProofResult, ...] = ()
+    if obligations:
+        if "obligations" in data:
+            raise ValueError("data must not hold 'obligations' when obligations are given (decide writes them)")
+        proofs = tuple(unique_results(obligations))
+        summary = solver_summary(proofs)
+        data["obligations"] = [r.to_dict() for r in proofs]
+        data["solvers"] = summary.to_dict()
+        if summary.status == "inconclusive":
+            printed_holds, corrected_holds = None, None
+            counterexample = None
+            evidence = f"{summary.note}; {evidence}"
+        else:
+            evidence = f"{evidence} [{summary.note}]"
     if printed_holds is None:
         verdict = "inconclusive"
     elif printed_holds:
@@ -120,7 +147,7 @@ def decide(
         if counterexample is None:
             raise ValueError("a refuted claim needs a concrete counterexample")
         verdict = "refuted"
-    return Outcome(verdict, evidence, details, corrected, counterexample, data)
+    return Outcome(verdict, evidence, details, corrected, counterexample, data, proofs)
 
 
 @dataclass(frozen=True)
@@ -152,6 +179,8 @@ class ClaimResult:
     data: dict[str, Any]
     seconds: float
     error: str | None = None
+    proofs: tuple[ProofResult, ...] = field(default=(), repr=False)
+    asked: tuple[tuple[Obligation, ProofResult], ...] = field(default=(), repr=False)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict (``id``, ``verdict``, ``method``, ``statement``, ``evidence``, ``seconds``, ...)."""
@@ -224,17 +253,21 @@ def get_claim(claim_id: str) -> Claim:
 
 
 def run_claim(claim_id: str) -> ClaimResult:
-    """Run one claim's check; a check that raises gives ``error`` set (and verdict inconclusive)."""
+    """Run one claim's check; a check that raises gives ``error`` set (and verdict inconclusive).
+
+    Every :func:`omniproof.proofs.smt.prove` call made during the check is kept in ``ClaimResult.asked``.
+    """
     c = get_claim(claim_id)
     t0 = time.perf_counter()
     error = None
-    try:
-        out = c.check()
-        if not isinstance(out, Outcome):
-            raise TypeError(f"check of {c.id} returned {type(out).__name__}, not Outcome")
-    except Exception as exc:  # noqa: BLE001 - a crashing check is reported, not hidden
-        error = f"{type(exc).__name__}: {exc}"
-        out = Outcome("inconclusive", f"check crashed: {error}", details="```\n" + traceback.format_exc() + "```")
+    with collect() as asked:  # every solver obligation the check asks (omniproof.claims.obligations)
+        try:
+            out = c.check()
+            if not isinstance(out, Outcome):
+                raise TypeError(f"check of {c.id} returned {type(out).__name__}, not Outcome")
+        except Exception as exc:  # noqa: BLE001 - a crashing check is reported, not hidden
+            error = f"{type(exc).__name__}: {exc}"
+            out = Outcome("inconclusive", f"check crashed: {error}", details="```\n" + traceback.format_exc() + "```")
     seconds = time.perf_counter() - t0
     return ClaimResult(
         c.id,
@@ -250,6 +283,8 @@ def run_claim(claim_id: str) -> ClaimResult:
         out.data,
         seconds,
         error,
+        out.proofs,
+        tuple(asked),
     )
 
 

@@ -24,7 +24,7 @@ from ..model.kinematics import (
 )
 from ..model.kinematics import wheel_speeds as np_wheel_speeds
 from ..model.paper import SEC4, sec4_reference_sympy
-from ..proofs.smt import prove, zabs
+from ..proofs.smt import obligations_markdown, prove, solver_status, zabs
 from . import claim, decide
 
 __all__ = ["sec4_reference_sympy", "wheel_speed_exprs", "octahedron_facets", "SEC4_V", "SEC4_D", "SEC4_EPS"]
@@ -143,8 +143,20 @@ def check_eq2_eq3():
     eq3 = zabs(vx / V) + zabs(vy / V) + zabs(w / (V / d)) <= 1
     dom = z3.And(V > 0, d > 0)
     variables = {"v_x": vx, "v_y": vy, "omega": w, "d": d, "V": V}
-    fwd = prove("eq2=>eq3", z3.And(dom, wheels_ok, z3.Not(eq3)), variables, statement="|v_iw| <= V for all i => (3)")
-    bwd = prove("eq3=>eq2", z3.And(dom, eq3, z3.Not(wheels_ok)), variables, statement="(3) => |v_iw| <= V for all i")
+    fwd = prove(
+        "eq2=>eq3",
+        hypotheses=[dom, wheels_ok],
+        conclusion=eq3,
+        variables=variables,
+        statement="|v_iw| <= V for all i => (3)",
+    )
+    bwd = prove(
+        "eq3=>eq2",
+        hypotheses=[dom, eq3],
+        conclusion=wheels_ok,
+        variables=variables,
+        statement="(3) => |v_iw| <= V for all i",
+    )
     proofs = [fwd, bwd]
 
     # symbolic identity max_i |v_iw| = |v_x| + |v_y| + d |omega|, by the 8 sign orthants
@@ -166,12 +178,12 @@ def check_eq2_eq3():
     dev = float(np.max(np.abs(mx / Vn - octahedron_load(u[0], u[1], u[2], V=Vn, d=dn))))
     agree = int(np.count_nonzero((mx <= Vn) == (octahedron_load(u[0], u[1], u[2], V=Vn, d=dn) <= 1.0)))
     numeric_ok = dev < 1e-12 and agree == n
-    status_ok = all(p.proved for p in proofs)
-    undecided = any(p.status == "unknown" for p in proofs)
-    holds = None if undecided else bool(status_ok and identity_ok and numeric_ok)
+    status = solver_status(proofs)
+    undecided = status not in ("proved", "counterexample")
+    holds = None if undecided else bool(status == "proved" and identity_ok and numeric_ok)
     cex = None
     if not holds and not undecided:
-        bad = next((p for p in proofs if p.status == "counterexample"), None)
+        bad = next((p for p in proofs if p.refuted), None)
         cex = {"obligation": bad.name, **bad.model} if bad is not None else {"identity_ok": identity_ok}
     times = ", ".join(f"{p.name}: {p.status} in {p.seconds * 1000:.0f} ms" for p in proofs)
     details = (
@@ -179,7 +191,7 @@ def check_eq2_eq3():
         "Obligations (z3, each stated as *a violation exists*; `unsat` proves it), for all $V > 0$, $d > 0$:\n\n"
         "1. $\\bigwedge_i |v_{iw}| \\le V \\wedge \\neg(3)$ — " + fwd.status + "\n"
         "2. $(3) \\wedge \\neg \\bigwedge_i |v_{iw}| \\le V$ — " + bwd.status + "\n\n"
-        f"Solver: {times}.\n\n"
+        f"Solver: {times}.\n\n" + obligations_markdown(proofs) + "\n\n"
         "Symbolic identity (sympy, 8 sign orthants of $(v_x, v_y, \\omega)$): "
         "$\\max_i |v_{iw}| = |v_x| + |v_y| + d|\\omega|$ — in each orthant every $|v_{iw}|$ is below the sum "
         f"and one wheel attains it ({identity_ok}).\n\n"
@@ -192,8 +204,8 @@ def check_eq2_eq3():
         f"max_i|v_iw| = |v_x|+|v_y|+d|omega| (8 orthants); numeric dev < 1e-12 at {n} points",
         counterexample=cex,
         details=details,
+        obligations=proofs,
         data={
-            "obligations": {p.name: {"status": p.status, "seconds": round(p.seconds, 4)} for p in proofs},
             "identity_ok": identity_ok,
             "n_points": n,
             "max_dev": dev,
@@ -336,15 +348,17 @@ def _eq12_obligations(timeout_ms: int = 20_000):
     margin = z3.RealVal("1/10")
     printed = prove(
         "eq5printed=>eq12",
-        z3.And(dom, eq5_printed, load(vxr * c, vyr * c, wr) > 1 - eps + margin),
-        variables,
+        hypotheses=[dom, eq5_printed],
+        conclusion=load(vxr * c, vyr * c, wr) <= 1 - eps + margin,
+        variables=variables,
         statement="(5) on (v_x, v_y, omega) => (12)",
         timeout_ms=timeout_ms,
     )
     corrected = prove(
         "eq5ref=>eq12",
-        z3.And(dom, eq5_ref, z3.Not(eq12)),
-        variables,
+        hypotheses=[dom, eq5_ref],
+        conclusion=eq12,
+        variables=variables,
         statement="(5) on (v_xr, v_yr, omega_r) and |cos theta_e| <= 1 => (12)",
         timeout_ms=timeout_ms,
     )
@@ -364,7 +378,7 @@ def check_eq5():
     printed, corrected = _eq12_obligations()
     cex = None
     replay_ok = False
-    if printed.status == "counterexample":
+    if printed.refuted:
         v = printed.values
         theta_e = math.acos(v["cos_theta_e"])
         rob = float(octahedron_load(v["v_x"], v["v_y"], v["omega"], V=v["V"], d=v["d"]))
@@ -381,11 +395,11 @@ def check_eq5():
             "replays": replay_ok,
         }
     printed_holds = None
-    if printed.status == "proved":
+    if printed.proved:
         printed_holds = True
-    elif printed.status == "counterexample" and replay_ok:
+    elif printed.refuted and replay_ok:
         printed_holds = False
-    corrected_holds = None if corrected.status == "unknown" else corrected.proved
+    corrected_holds = {"proved": True, "counterexample": False}.get(corrected.outcome)
     lhs = "\\left|\\frac{v_{xr}}{V}\\right| + \\left|\\frac{v_{yr}}{V}\\right| + \\left|\\frac{\\omega_r}{V/d}\\right|"
     ce_line = ""
     if cex:
@@ -404,7 +418,7 @@ def check_eq5():
         + lhs
         + " \\le 1 - \\varepsilon$$\n\n"
         f"- obligation `{corrected.name}` ((5) on reference, $|c| \\le 1$, not (12)): {corrected.status} "
-        f"in {corrected.seconds * 1000:.0f} ms."
+        f"in {corrected.seconds * 1000:.0f} ms.\n\n" + obligations_markdown([printed, corrected])
     )
     ev = (
         f"printed (5) (robot symbols) does not give (12): z3 {printed.status}"
@@ -418,9 +432,7 @@ def check_eq5():
         corrected="|v_xr/V| + |v_yr/V| + |omega_r/(V/d)| <= 1 - eps (reference inputs)",
         counterexample=cex,
         details=details,
-        data={
-            "obligations": {p.name: {"status": p.status, "seconds": round(p.seconds, 4)} for p in (printed, corrected)}
-        },
+        obligations=[printed, corrected],
     )
 
 

@@ -34,8 +34,9 @@ __all__: list[str] = []
 _SEC = "3.2"
 
 
-@functools.cache
 def _lemmas(variant: str) -> dict[str, ProofResult]:
+    # not cached here: smt.prove answers a repeated obligation from memory, and each claim's check then asks
+    # (and records) every obligation it rests on
     return all_lemmas(variant)
 
 
@@ -51,10 +52,6 @@ def _agreement(variant: str) -> dict[str, float]:
 
 def _fmt(x: float) -> str:
     return f"{x:.6g}"
-
-
-def _obl_data(results) -> list[dict]:
-    return [{"name": r.name, "status": r.status, "seconds": round(r.seconds, 4), "model": r.model} for r in results]
 
 
 def _replayed(name: str, variant: str = "printed", *, eta: str = "tanh", extra: str = "") -> tuple:
@@ -208,7 +205,8 @@ def _eq15_term_claim(term: str, witness_name: str | None, extra_md: str = "", ex
                 f"`omniproof.control(variant='printed')`): {cex}"
             )
     data |= dict(extra_data or {})
-    return c, impl_ok, cex, md + extra_md, data
+    obl = [w.result] if witness_name else []
+    return c, impl_ok, cex, md + extra_md, data, obl
 
 
 @claim(
@@ -232,7 +230,7 @@ def check_eq15_vx():
     )
     brief = control(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, V=2.0, d=0.7, kt=1.6203e-4, variant="printed")
     brief_load = (abs(float(brief.vx)) + 0.7 * abs(float(brief.omega))) / 2.0
-    c, impl_ok, cex, md, data = _eq15_term_claim(
+    c, impl_ok, cex, md, data, obl = _eq15_term_claim(
         "v_x", "C-closed", extra, {"reading_b": rb, "example_load_printed": brief_load}
     )
     return decide(
@@ -245,6 +243,7 @@ def check_eq15_vx():
         counterexample=cex,
         details=md,
         data=data,
+        obligations=obl,
     )
 
 
@@ -257,7 +256,7 @@ def check_eq15_vx():
     assumptions=("d[.] is a bracket, not an absolute value",),
 )
 def check_eq15_vy():
-    c, impl_ok, cex, md, data = _eq15_term_claim("v_y", "D-closed")
+    c, impl_ok, cex, md, data, obl = _eq15_term_claim("v_y", "D-closed")
     return decide(
         c.agrees,
         f"derived - printed = {c.difference}; max |diff| {_fmt(c.max_abs_difference)}; printed D leaves eq. (3): "
@@ -267,6 +266,7 @@ def check_eq15_vy():
         counterexample=cex,
         details=md,
         data=data,
+        obligations=obl,
     )
 
 
@@ -279,7 +279,7 @@ def check_eq15_vy():
     method="symbolic identity",
 )
 def check_eq15_omega():
-    c, impl_ok, cex, md, data = _eq15_term_claim("omega", None)
+    c, impl_ok, cex, md, data, _ = _eq15_term_claim("omega", None)
     # numeric replay: omega_B >= 0 (so d[omega_B] = d|omega_B|), eta_2 = tanh != eta_3 = rational
     st = {"xe": 0.4, "ye": -0.3, "theta_e": -0.6, "vxr": 0.5, "vyr": 0.2, "wr": 0.6}
     kw = {"V": 2.0, "d": 0.7, "kt": 1.6203e-4, "eta1": "tanh", "eta2": "tanh", "eta3": "rational"}
@@ -318,13 +318,13 @@ def _printed_verdict(res: ProofResult, replay_ok: bool) -> bool | None:
     """True if z3 proved the printed form; False only when its counterexample replays numerically."""
     if res.proved:
         return True
-    if res.status == "counterexample" and replay_ok:
+    if res.refuted and replay_ok:
         return False
     return None
 
 
 def _gain_claim(term: str, witness_name: str, lemma_prefix: str):
-    c, impl_ok, cex, md, data = _eq15_term_claim(term, witness_name)
+    c, impl_ok, cex, md, data, wobl = _eq15_term_claim(term, witness_name)
     pl = _lemmas("printed")
     dl = _lemmas("derived")
     obl = [
@@ -332,11 +332,11 @@ def _gain_claim(term: str, witness_name: str, lemma_prefix: str):
         pl[f"{lemma_prefix}-pos"],
         dl[f"{lemma_prefix}-nonneg"],
         dl[f"{lemma_prefix}-pos"],
+        pl[f"{lemma_prefix}-pos-closed"],
     ]
     md += "\n\nSign of the gain (z3):\n\n" + obligations_markdown(obl)
-    data["obligations"] = _obl_data(obl)
-    derived_ok = all(r.proved for r in obl[2:])
-    return c, impl_ok and derived_ok, cex, md, data, obl
+    derived_ok = all(r.proved for r in obl[2:4])
+    return c, impl_ok and derived_ok, cex, md, data, obl + wobl
 
 
 @claim(
@@ -358,6 +358,7 @@ def check_eq15_kx():
         counterexample=cex,
         details=md,
         data=data,
+        obligations=obl,
     )
 
 
@@ -379,6 +380,7 @@ def check_eq15_ky():
         counterexample=cex,
         details=md,
         data=data,
+        obligations=obl,
     )
 
 
@@ -391,7 +393,7 @@ def check_eq15_ky():
 )
 def check_eq15_ktheta():
     pl, dl = _lemmas("printed"), _lemmas("derived")
-    obl = [pl["k_theta-nonneg"], pl["k_theta-pos"], dl["k_theta-nonneg"], dl["k_theta-pos"]]
+    obl = [pl["k_theta-nonneg"], pl["k_theta-pos"], dl["k_theta-nonneg"], dl["k_theta-pos"], pl["k_theta-pos-closed"]]
     w, rep = _replayed("k_theta-nonneg")
     replay_ok = rep is not None and rep.violated
     c = _comparisons()["k_theta"]
@@ -415,7 +417,7 @@ def check_eq15_ktheta():
         corrected="k_theta = eta_3(|theta_e|)[sign(theta_e)(V - |v_x| - |v_y|)/d - omega_B]/theta_e",
         counterexample=cex,
         details=md,
-        data={"obligations": _obl_data(obl)},
+        obligations=[*obl, w.result],
     )
 
 
@@ -442,7 +444,7 @@ def check_eq15_inside():
     w = witness_chain("derived")
     names = ("C-closed", "D-closed", "E-closed", "C-strict", "D-strict", "E-strict")
     obl = [dl[n] for n in names] + [w.result]
-    holds = None if ch.status == "unknown" else ch.status == "proved"
+    holds = {"proved": True, "counterexample": False}.get(ch.status)
     total = sum(r.seconds for r in obl)
     return decide(
         holds,
@@ -451,7 +453,8 @@ def check_eq15_inside():
         details=obligations_markdown(obl) + "\n\nEach lemma quantifies over every point Q of the octahedron, so they "
         "chain: B strictly inside (eq. 13) => C closed => D closed => E closed. The last row is a monolithic "
         "cross-check on the chain with v_xr = v_yr = 0.",
-        data={"obligations": _obl_data(obl), "chain": ch.status, "strict_chain": ch.strict_status},
+        data={"chain": ch.status, "strict_chain": ch.strict_status},
+        obligations=obl,
     )
 
 
@@ -506,8 +509,8 @@ def check_eq15_printed_inside():
     ch = chain_inside(pl, "printed")
     w = witness_chain("printed")
     rep = replay_witness(w) if w.inputs is not None else None
-    obl = [pl[n] for n in ("C-closed", "D-closed", "E-closed")] + [w.result]
-    if w.result.status == "proved":
+    obl = [pl[n] for n in ("C-closed", "D-closed", "E-closed", "C-strict", "D-strict", "E-strict")] + [w.result]
+    if w.result.proved:
         holds = True
     elif rep is not None and rep.violated:
         holds = False
@@ -521,7 +524,8 @@ def check_eq15_printed_inside():
         counterexample=cex,
         details=obligations_markdown(obl)
         + f"\n\nCounterexample replayed through `omniproof.control(variant='printed')`: {cex}",
-        data={"obligations": _obl_data(obl), "chain": ch.status},
+        data={"chain": ch.status},
+        obligations=obl,
     )
 
 
@@ -542,7 +546,7 @@ def check_eq15_printed_inside():
 def check_gains_positive():
     dl = _lemmas("derived")
     w, rep = _replayed("k_y-pos-closed", "derived", eta="clip", extra="omega_r=0")
-    pos_closed = [dl["k_y-pos-closed"], dl["k_theta-pos-closed"]]
+    pos_closed = [dl["k_y-pos-closed"], dl["k_theta-pos-closed"], dl["k_x-pos-closed"]]
     strict = [
         dl[n]
         for n in (
@@ -575,11 +579,8 @@ def check_gains_positive():
         details=obligations_markdown(pos_closed + strict)
         + f"\n\nCounterexample (z3 witness {w.result.seconds:.3f} s on the chain, eta = min(x,1), replayed): {cex}. "
         "The printed k_theta is also negative for theta_e < 0 (claim eq15-ktheta).",
-        data={
-            "obligations": _obl_data(pos_closed + strict),
-            "clip_paper_admissible": clip.paper,
-            "clip_strict": clip.strict,
-        },
+        data={"clip_paper_admissible": clip.paper, "clip_strict": clip.strict},
+        obligations=[*pos_closed, *strict, w.result],
     )
 
 
@@ -650,5 +651,6 @@ def check_eta_properties():
             "V <= V(0) lies in the box (|x_e|, |y_e| <= sqrt(2 V(0)) < 1, |theta_e| <= sqrt(2 V(0) k_t) < 1), so the "
             "gains stay 0 and (8) fails.\n\n" + obligations_markdown(strict)
         ),
-        data={"n": n, "n_nonzero_gain": n_nonzero, "V0": V0, "obligations": _obl_data(strict)},
+        data={"n": n, "n_nonzero_gain": n_nonzero, "V0": V0},
+        obligations=strict,
     )

@@ -24,12 +24,8 @@ _SEC = "3.2"
 
 
 def _truth(status: str) -> bool | None:
-    """proved -> True, counterexample -> False, unknown -> None."""
+    """A :func:`omniproof.proofs.smt.solver_status`: proved -> True, counterexample -> False, else None."""
     return {"proved": True, "counterexample": False}.get(status)
-
-
-def _times(results: list[ProofResult]) -> dict[str, float]:
-    return {r.name: round(r.seconds, 6) for r in results}
 
 
 # --------------------------------------------------------------------------------------------- eq. (12)
@@ -57,8 +53,20 @@ def _check_eq12() -> Outcome:
     eq12 = zabs(vxr * c / V) + zabs(vyr * c / V) + zabs(wr / (V / d)) <= 1 - eps
     as_printed = prove(
         "eq12-from-printed-eq5",
-        z3.And(V > 0, d > 0, eps > 0, eps < 1, c >= -1, c <= 1, printed5, z3.Not(eq12)),
-        {"v_x": vx, "v_y": vy, "omega": w, "v_xr": vxr, "v_yr": vyr, "omega_r": wr, "c": c, "V": V, "d": d, "eps": eps},
+        hypotheses=[V > 0, d > 0, eps > 0, eps < 1, c >= -1, c <= 1, printed5],
+        conclusion=eq12,
+        variables={
+            "v_x": vx,
+            "v_y": vy,
+            "omega": w,
+            "v_xr": vxr,
+            "v_yr": vyr,
+            "omega_r": wr,
+            "c": c,
+            "V": V,
+            "d": d,
+            "eps": eps,
+        },  # fmt: skip
         statement="(5) on robot inputs => (12) on reference inputs (expected: not implied)",
     )
     details = (
@@ -69,11 +77,12 @@ def _check_eq12() -> Outcome:
         f"model {as_printed.model}."
     )
     return decide(
-        _truth(lemma.status),
+        _truth(lemma.outcome),
         f"z3 proves (12) from the reference form of (5) and |cos| <= 1 ({lemma.seconds:.3f} s); "
         f"from (5) as printed: {as_printed.status}",
         details=details,
-        data={"solver_seconds": _times([lemma, as_printed]), "printed_eq5_status": as_printed.status},
+        data={"printed_eq5_status": as_printed.status},
+        obligations=[lemma, as_printed],
     )
 
 
@@ -146,10 +155,10 @@ def _check_eq13_implicit() -> Outcome:
         data={
             "quadratic": str(der.quadratic13),
             "root": str(der.root13),
-            "solver_seconds": _times(proofs),
             "numeric": num,
             "sec4_root": s4.eq13_root,
         },
+        obligations=proofs,
     )
 
 
@@ -219,7 +228,6 @@ def _step_check(n: int):
                 " With k_t from the closed form (alpha inside the root) the step holds as well: "
                 f"z3 {P.step5_eq14.status}."
             )
-        data["solver_seconds"] = _times(lemmas + extra)
         details = f"Printed: `{step.printed}`\n\n{notes}\n\n" + obligations_markdown(lemmas + extra)
         return decide(
             holds,
@@ -228,6 +236,7 @@ def _step_check(n: int):
             counterexample=ce,
             details=details,
             data=data,
+            obligations=lemmas + extra,
         )
 
     check.__name__ = f"_check_eq13_chain_{n}"
@@ -284,8 +293,8 @@ def _check_B_inside() -> Outcome:
         "also with the closed-form k_t; "
         f"sampling max load of B {max(s.max_load_B for s in samples):.3f} < 1",
         details=details,
+        obligations=all_lemmas + [P.step5_eq14],
         data={
-            "solver_seconds": _times(all_lemmas + [P.step5_eq14]),
             "samples": [
                 {
                     "kt_rule": s.kt_rule,
@@ -391,8 +400,8 @@ def _check_eq14() -> Outcome:
             "sec4_eq13_root": s4.eq13_root,
             "sec4_eq13_residual_of_closed_form": s4.eq13_residual_of_closed_form,
             "numeric": num,
-            "solver_seconds": _times([guarantee]),
         },
+        obligations=[guarantee],
     )
 
 

@@ -12,10 +12,12 @@ import json
 import sys
 
 from ..claims import ClaimResult, registry, run_claims
+from ..claims.obligations import obligation_table
+from ..proofs.smt import solver_summary
 from ..util import config
 from ..util.progress import progress_enabled
 
-__all__ = ["add_cli", "format_table", "run_verify"]
+__all__ = ["add_cli", "format_table", "run_verify", "solver_report"]
 
 
 def format_table(results: list[ClaimResult], *, width: int = 96) -> str:
@@ -35,6 +37,24 @@ def format_table(results: list[ClaimResult], *, width: int = 96) -> str:
     lines.append("")
     lines.append(", ".join(f"{n} {v}" for v, n in counts.items()) + f"; {len(results)} claims")
     return "\n".join(lines)
+
+
+def solver_report(results: list[ClaimResult]) -> list[str]:
+    """Lines for stderr: each disagreement between z3 and cvc5 and each vacuous proof (with its claim), then
+    one line of counts over the distinct obligations and the seconds per solver."""
+    lines = []
+    for r in results:
+        for problem in solver_summary(r.proofs).problems:
+            lines.append(f"omniproof: {r.id}: {problem}: the claim is inconclusive")
+    table = obligation_table(results)
+    if table:
+        s = solver_summary(rec.result for rec in table)
+        lines.append(
+            f"omniproof: {s.n} solver obligations: {s.both} decided by z3 and cvc5 alike, {s.z3_only} by z3 alone "
+            f"(cvc5 undecided), {len(s.disagreements)} disagreements, {len(s.vacuous)} vacuous; "
+            f"z3 {s.seconds['z3'] + s.seconds['z3_hypotheses']:.1f} s, cvc5 {s.seconds['cvc5']:.1f} s"
+        )
+    return lines
 
 
 def run_verify(ids: list[str] | None = None) -> list[ClaimResult]:
@@ -78,6 +98,8 @@ def _cmd(args: argparse.Namespace) -> int:
         path = write_report(results, args.report)
         if not args.json:
             print(f"report written to {path}")
+    for line in solver_report(results):
+        print(line, file=sys.stderr)
     crashed = [r.id for r in results if r.error]
     if crashed:
         print(f"omniproof: check(s) crashed: {', '.join(crashed)}", file=sys.stderr)

@@ -234,7 +234,9 @@ def _assume(v: ChainVariables, key: str) -> list[z3.BoolRef]:
 def _lemma(name: str, keys: tuple[str, ...], conclusion: z3.BoolRef, statement: str, timeout_ms: int) -> ProofResult:
     v = _LEMMA_VARS
     hyps = [h for k in keys for h in _assume(v, k)]
-    return prove(name, z3.And(*hyps, z3.Not(conclusion)), v.as_dict(), statement=statement, timeout_ms=timeout_ms)
+    return prove(
+        name, hypotheses=hyps, conclusion=conclusion, variables=v.as_dict(), statement=statement, timeout_ms=timeout_ms
+    )
 
 
 _LEMMA_VARS = chain_variables()
@@ -267,8 +269,9 @@ def _step_lemmas(timeout_ms: int) -> dict[int, tuple[tuple[str, ...], tuple[Proo
         ),
         prove(
             "chain-2d-sum",
-            z3.And(eq12, sinc_term, z3.Not(T1 <= T2)),
-            v.as_dict(),
+            hypotheses=[eq12, sinc_term],
+            conclusion=T1 <= T2,
+            variables=v.as_dict(),
             statement="(12) and the sinc-term bound => " + STEP_TEXT[2],
             timeout_ms=timeout_ms,
         ),
@@ -285,7 +288,6 @@ def _step_lemmas(timeout_ms: int) -> dict[int, tuple[tuple[str, ...], tuple[Proo
     return steps
 
 
-@functools.cache
 def prove_chain(timeout_ms: int = 20_000) -> ChainProof:
     """Prove the six steps of the chain, chain them to ``T0 < 1``, and run the two side obligations.
 
@@ -302,8 +304,9 @@ def prove_chain(timeout_ms: int = 20_000) -> ChainProof:
     t = z3.Reals("t0 t1 t2 t3 t4 t5")
     conclusion = prove(
         "chain-conclusion",
-        z3.And(t[0] <= t[1], t[1] <= t[2], t[2] <= t[3], t[3] <= t[4], t[4] < t[5], t[5] < 1, z3.Not(t[0] < 1)),
-        {f"T{i}": ti for i, ti in enumerate(t)},
+        hypotheses=[t[0] <= t[1], t[1] <= t[2], t[2] <= t[3], t[3] <= t[4], t[4] < t[5], t[5] < 1],
+        conclusion=t[0] < 1,
+        variables={f"T{i}": ti for i, ti in enumerate(t)},
         statement="T0 <= T1 <= T2 <= T3 <= T4 < T5 < 1 (steps 1..6) => T0 < 1: B = OA + AB strictly inside",
         timeout_ms=timeout_ms,
     )
@@ -316,8 +319,9 @@ def prove_chain(timeout_ms: int = 20_000) -> ChainProof:
     hyps = _assume(v, "pos") + _assume(v, "kt") + [v.sigma == 1, v.c == 1, v.wr == 0, v.th == 0]
     without = prove(
         "chain-2c-without-vbound",
-        z3.And(*hyps, z3.Not(sinc_term)),
-        v.as_dict(),
+        hypotheses=hyps,
+        conclusion=sinc_term,
+        variables=v.as_dict(),
         statement="sinc-term bound of step 2 with |v_xr|, |v_yr| <= V dropped",
         timeout_ms=timeout_ms,
     )

@@ -1,9 +1,9 @@
 """z3 lemmas for the construction of Sec. 3.2 (eq. 15): the inputs stay in the octahedron of eq. (3)
 and the gains k_x, k_y, k_theta have the right sign.
 
-Every obligation is stated as *"a violation exists"* (:func:`omniproof.proofs.smt.prove`: ``unsat`` proves
-it), over exact reals, one fresh solver and one timeout each.  A step lemma is about an arbitrary
-point Q of the octahedron and one step of the construction from it::
+Every obligation is stated as hypotheses => conclusion (:func:`omniproof.proofs.smt.prove`: z3, re-checked by
+cvc5, hypotheses checked satisfiable), over exact reals, one fresh solver and one timeout each.  A step lemma
+is about an arbitrary point Q of the octahedron and one step of the construction from it::
 
     C-step (eta_1, x_e):     C = Q + eta_1 (M - Q) e_x,  M_x = sign(x_e) (V - |Q_y| - d|Q_w|)
     D-step (eta_2, y_e):     D = Q + eta_2 (N - Q) e_y,  N_y = sign(y_e) (V - |Q_x| - d|Q_w|)
@@ -87,20 +87,20 @@ def _step(variant: str, step: str, q, e, f, f_gain, V, d):
 
 
 def _formula(kind: str, variant: str, step: str, q, e, f, f_gain, V, d):
-    """(hypotheses, violated conclusion) of lemma ``kind`` for the step from ``q``."""
+    """(hypotheses, conclusion) of lemma ``kind`` for the step from ``q``."""
     new, gain = _step(variant, step, q, e, f, f_gain, V, d)
     closed_q, strict_q = _load(q, d) <= V, _load(q, d) < V
     frac = [f_gain >= 0, f_gain <= 1]
     if kind == "closed":
-        return [closed_q, f >= 0, f <= 1], _load(new, d) > V
+        return [closed_q, f >= 0, f <= 1], _load(new, d) <= V
     if kind == "strict":
-        return [strict_q, f >= 0, f < 1], _load(new, d) >= V
+        return [strict_q, f >= 0, f < 1], _load(new, d) < V
     if kind == "nonneg":
-        return [closed_q, f >= 0, f <= 1, e != 0, *frac], gain < 0
+        return [closed_q, f >= 0, f <= 1, e != 0, *frac], gain >= 0
     if kind == "pos":
-        return [strict_q, f > 0, f <= 1, e != 0, *frac, f_gain > 0], gain <= 0
+        return [strict_q, f > 0, f <= 1, e != 0, *frac, f_gain > 0], gain > 0
     if kind == "pos-closed":
-        return [closed_q, f > 0, f <= 1, e != 0, *frac, f_gain > 0], gain <= 0
+        return [closed_q, f > 0, f <= 1, e != 0, *frac, f_gain > 0], gain > 0
     raise ValueError(f"kind must be one of {KINDS}; got {kind!r}")
 
 
@@ -143,14 +143,15 @@ def lemma(name: str, variant: str = "derived", *, timeout_ms: int = 20_000) -> P
     step, kind = _split(name)
     V, d, qx, qy, qw, e, f, fg = z3.Reals("V d Q_x Q_y Q_w e eta eta_gain")
     q = (qx, qy, qw)
-    hyp, viol = _formula(kind, variant, step, q, e, f, fg, V, d)
+    hyp, goal = _formula(kind, variant, step, q, e, f, fg, V, d)
     variables = {"V": V, "d": d, "Q_x": qx, "Q_y": qy, "Q_w": qw, STEPS[step][2]: e, "eta": f}
     if variant == "printed" and step == "E":
         variables["eta_3(|theta_e|)"] = fg
     return prove(
         f"{name}[{variant}]",
-        z3.And(V > 0, d > 0, *hyp, viol),
-        variables,
+        hypotheses=[V > 0, d > 0, *hyp],
+        conclusion=goal,
+        variables=variables,
         statement=_statement(variant, step, kind),
         timeout_ms=timeout_ms,
     )
@@ -239,12 +240,14 @@ def witness(
     D, _ = _step(variant, "D", C, ye, f2, f2, V, d)
     prev = {"C": B, "D": C, "E": D}[step]
     err, frac = {"C": (xe, f1), "D": (ye, f2), "E": (te, f3)}[step]
-    hyp, viol = _formula(kind, variant, step, prev, err, frac, f3, V, d)
+    hyp, goal = _formula(kind, variant, step, prev, err, frac, f3, V, d)
     variables = {"omega_r": w, "x_e": xe, "y_e": ye, "theta_e": te, "eta_x": f1, "eta_y": f2, "eta_theta": f3}
+    tag = "".join(f"[{t}]" for t in (f"eta={eta}" if eta != "tanh" else "", extra) if t)
     res = prove(
-        f"witness:{name}[{variant}]",
-        z3.And(*cons, *hyp, viol),
-        variables,
+        f"witness:{name}[{variant}]{tag}",
+        hypotheses=[*cons, *hyp],
+        conclusion=goal,
+        variables=variables,
         statement=f"witness on the chain of (15): {_statement(variant, step, kind)}",
         timeout_ms=timeout_ms,
     )
@@ -268,10 +271,12 @@ def witness_chain(variant: str = "printed", *, eta: str = "tanh", timeout_ms: in
     D, _ = _step(variant, "D", C, ye, f2, f2, V, d)
     E, _ = _step(variant, "E", D, te, f3, f3, V, d)
     variables = {"omega_r": w, "x_e": xe, "y_e": ye, "theta_e": te, "eta_x": f1, "eta_y": f2, "eta_theta": f3}
+    tag = f"[eta={eta}]" if eta != "tanh" else ""
     res = prove(
-        f"witness:chain[{variant}]",
-        z3.And(*cons, _load(E, d) > V),
-        variables,
+        f"witness:chain[{variant}]{tag}",
+        hypotheses=cons,
+        conclusion=_load(E, d) <= V,
+        variables=variables,
         statement=f"[{variant}] B = (0, 0, omega_r) strictly inside => E of (15) in the closed octahedron",
         timeout_ms=timeout_ms,
     )

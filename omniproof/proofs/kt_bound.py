@@ -2,8 +2,8 @@
 (called eq. 14 here) keeps ``2 d k_t sqrt(V(0)) < mu eps``, the step of the chain that uses (13).
 
 The symbolic derivation of both formulas is :mod:`omniproof.symbolic.kt_bound`; this module states the
-same facts as z3 obligations over exact reals (:func:`omniproof.proofs.smt.prove`: each is *"a violation
-exists"*, so ``unsat`` proves it).  With ``a = x_e(0)^2 + y_e(0)^2``, ``b = theta_e(0)^2`` and
+same facts as z3 obligations over exact reals (:func:`omniproof.proofs.smt.prove`: hypotheses => conclusion,
+re-checked by cvc5).  With ``a = x_e(0)^2 + y_e(0)^2``, ``b = theta_e(0)^2`` and
 ``V(0) = (a + b / k_t) / 2`` (eq. 10)::
 
     (13)   k_t (2 d sqrt(V(0)) + alpha) = mu eps
@@ -64,7 +64,7 @@ def eq13_uniqueness_proofs(timeout_ms: int = 20_000) -> tuple[ProofResult, ...]:
     me = mu * eps
     out = []
     k1, k2, u1, u2 = z3.Reals("k1 k2 u1 u2")
-    viol = z3.And(
+    hyps = [
         *base,
         k1 > 0,
         k2 > k1,
@@ -72,42 +72,35 @@ def eq13_uniqueness_proofs(timeout_ms: int = 20_000) -> tuple[ProofResult, ...]:
         u2 >= 0,
         2 * u1 * u1 == a * k1 * k1 + b * k1,
         2 * u2 * u2 == a * k2 * k2 + b * k2,
-        2 * d * u1 + alpha * k1 >= 2 * d * u2 + alpha * k2,
-    )
+    ]
     out.append(
         prove(
             "eq13-monotone",
-            viol,
-            {**p, "k1": k1, "k2": k2, "u1": u1, "u2": u2},
+            hypotheses=hyps,
+            conclusion=2 * d * u1 + alpha * k1 < 2 * d * u2 + alpha * k2,
+            variables={**p, "k1": k1, "k2": k2, "u1": u1, "u2": u2},
             statement="0 < k1 < k2 => f(k1) < f(k2), f(k) = k (2 d sqrt(V(0)) + alpha)",
             timeout_ms=timeout_ms,
         )
     )
     k, s, u = z3.Reals("k s u")
-    viol = z3.And(*base, k > 0, s >= 0, 2 * k * s * s == a * k + b, u == k * s, 2 * u * u != a * k * k + b * k)
     out.append(
         prove(
             "eq13-u-is-ks",
-            viol,
-            {**p, "k": k, "s": s},
+            hypotheses=[*base, k > 0, s >= 0, 2 * k * s * s == a * k + b, u == k * s],
+            conclusion=2 * u * u == a * k * k + b * k,
+            variables={**p, "k": k, "s": s},
             statement="u = k sqrt(V(0)) satisfies 2 u^2 = a k^2 + b k",
             timeout_ms=timeout_ms,
         )
     )
     eq13 = k * (2 * d * s + alpha) == me
-    viol = z3.And(
-        *base,
-        k > 0,
-        s >= 0,
-        2 * k * s * s == a * k + b,
-        eq13,
-        z3.Or(k > me / alpha, z3.And(a + b > 0, k >= me / alpha)),
-    )
     out.append(
         prove(
             "eq13-root-bound",
-            viol,
-            {**p, "k": k, "s": s},
+            hypotheses=[*base, k > 0, s >= 0, 2 * k * s * s == a * k + b, eq13],
+            conclusion=z3.And(k <= me / alpha, z3.Implies(a + b > 0, k < me / alpha)),
+            variables={**p, "k": k, "s": s},
             statement="root k > 0 of (13) => k <= mu eps/alpha, and k < mu eps/alpha when a + b > 0",
             timeout_ms=timeout_ms,
         )
@@ -115,37 +108,23 @@ def eq13_uniqueness_proofs(timeout_ms: int = 20_000) -> tuple[ProofResult, ...]:
     A = 2 * d * d * a - alpha * alpha
     B = 2 * d * d * b + 2 * alpha * me
     C = me * me
-    viol = z3.And(
-        *base,
-        k > 0,
-        k <= me / alpha,
-        s >= 0,
-        2 * k * s * s == a * k + b,
-        A * k * k + B * k - C == 0,
-        z3.Not(eq13),
-    )
     out.append(
         prove(
             "eq13-squaring",
-            viol,
-            {**p, "k": k, "s": s},
+            hypotheses=[*base, k > 0, k <= me / alpha, s >= 0, 2 * k * s * s == a * k + b, A * k * k + B * k - C == 0],
+            conclusion=eq13,
+            variables={**p, "k": k, "s": s},
             statement="0 < k <= mu eps/alpha and quadratic(k) = 0 => (13)",
             timeout_ms=timeout_ms,
         )
     )
     r, t = z3.Reals("r t")
-    viol = z3.And(
-        *base,
-        t >= 0,
-        t * t == B * B + 4 * A * C,
-        r * (B + t) == 2 * C,
-        z3.Or(r <= 0, r > me / alpha, A * r * r + B * r - C != 0),
-    )
     out.append(
         prove(
             "eq13-root-in-interval",
-            viol,
-            {**p, "r": r, "t": t},
+            hypotheses=[*base, t >= 0, t * t == B * B + 4 * A * C, r * (B + t) == 2 * C],
+            conclusion=z3.And(r > 0, r <= me / alpha, A * r * r + B * r - C == 0),
+            variables={**p, "r": r, "t": t},
             statement="r = 2C/(B + sqrt(B^2 + 4AC)) is in (0, mu eps/alpha] and annuls the quadratic",
             timeout_ms=timeout_ms,
         )
@@ -162,7 +141,7 @@ def alpha_inside_guarantee_proof(timeout_ms: int = 20_000) -> ProofResult:
     p = _z3_params()
     d, eps, alpha, mu = (p[n] for n in ("d", "eps", "alpha", "mu"))
     k, s, w, V0 = z3.Reals("k s w V0")
-    viol = z3.And(
+    hyps = [
         *_z3_param_assumptions(p),
         k > 0,
         V0 >= 0,
@@ -171,12 +150,12 @@ def alpha_inside_guarantee_proof(timeout_ms: int = 20_000) -> ProofResult:
         s * s == V0,
         w * w == V0 + alpha,
         2 * d * k * w == mu * eps,
-        2 * d * k * s >= mu * eps,
-    )
+    ]
     return prove(
         "eq14-guarantee",
-        viol,
-        {"d": d, "eps": eps, "alpha": alpha, "mu": mu, "k": k, "V0": V0},
+        hypotheses=hyps,
+        conclusion=2 * d * k * s < mu * eps,
+        variables={"d": d, "eps": eps, "alpha": alpha, "mu": mu, "k": k, "V0": V0},
         statement="2 d k_t sqrt(V(0) + alpha) = mu eps, alpha > 0 => 2 d k_t sqrt(V(0)) < mu eps",
         timeout_ms=timeout_ms,
     )

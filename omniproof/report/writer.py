@@ -4,17 +4,23 @@ The report holds the verdict table (the same as the terminal's), then one sectio
 statement as printed, the method and its assumptions, the verdict and evidence, the corrected form
 where there is one, the counterexample as numbers, and the check's own details (derivations,
 obligations with solver times).  Figures are written as PNG beside ``report.md``.
+
+Every solver obligation is also written as a standard SMT-LIB 2.6 file into ``smt/`` (the exact text cvc5
+checked; :func:`omniproof.proofs.smtlib.to_smtlib`), named after the obligation, with ``smt/index.json``:
+one entry per (claim, obligation) with the file, both solvers' answers, ``hypotheses_sat`` and the seconds.
 """
 
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Callable
 from pathlib import Path
 
 from ..claims import ClaimResult
+from ..claims.obligations import obligation_table
 
-__all__ = ["write_report", "FIGURES"]
+__all__ = ["write_report", "write_smt", "smt_file_stem", "FIGURES"]
 
 
 def _fig_octahedron():
@@ -70,6 +76,60 @@ def _figures(outdir: Path) -> list[tuple[str, str]]:
     return made
 
 
+def smt_file_stem(name: str) -> str:
+    """A filesystem-safe file stem for an obligation name (``eq2=>eq3`` -> ``eq2_implies_eq3``,
+    ``C-closed[derived]`` -> ``C-closed_derived``)."""
+    stem = name.replace("=>", "_implies_").replace(":", "__")
+    stem = re.sub(r"[^A-Za-z0-9._-]+", "_", stem).strip("._")
+    return stem or "obligation"
+
+
+def write_smt(results: list[ClaimResult], smtdir: str | Path) -> Path:
+    """Write every obligation of ``results`` as ``<stem>.smt2`` into ``smtdir`` and ``index.json`` beside them.
+
+    Two different obligations with the same name (or names that map to the same stem) get ``-2``, ``-3``, ...
+    appended; the same obligation used by several claims is one file, listed once per claim.
+
+    Returns
+    -------
+    pathlib.Path
+        The path of ``index.json``: a list of {obligation, claim, file, z3, cvc5, hypotheses_sat, seconds, ...}
+        (``claim`` is a claim whose verdict rests on the obligation; ``asked_by`` the claims whose check asked it).
+    """
+    out = Path(smtdir)
+    out.mkdir(parents=True, exist_ok=True)
+    used: set[str] = set()
+    index = []
+    for rec in obligation_table(results):
+        stem = smt_file_stem(rec.name)
+        fname, k = f"{stem}.smt2", 1
+        while fname.lower() in used:  # case-insensitive file systems too
+            k += 1
+            fname = f"{stem}-{k}.smt2"
+        used.add(fname.lower())
+        (out / fname).write_text(rec.result.smt2)
+        d = rec.result.to_dict()
+        base = {
+            "obligation": rec.name,
+            "file": fname,
+            "z3": d["z3"],
+            "cvc5": d["cvc5"],
+            "hypotheses_sat": d["hypotheses_sat"],
+            "seconds": d["seconds"],
+            "outcome": d["outcome"],
+            "logic": d["logic"],
+            "cvc5_config": d["cvc5_config"],
+            "witness": d["witness"],
+            "model": d["model"],
+            "asked_by": list(rec.asked_by),
+        }
+        for cid in rec.claims or (None,):
+            index.append({"claim": cid, **base})
+    path = out / "index.json"
+    path.write_text(json.dumps(index, indent=2, default=str) + "\n")
+    return path
+
+
 def write_report(results: list[ClaimResult], outdir: str | Path) -> Path:
     """Write ``report.md`` (and its figures) into ``outdir``; return the path of ``report.md``."""
     out = Path(outdir)
@@ -115,6 +175,16 @@ def write_report(results: list[ClaimResult], outdir: str | Path) -> Path:
             lines += [r.details, ""]
         if r.error:
             lines += [f"**The check crashed:** `{r.error}`", ""]
+    if any(r.proofs or r.asked for r in results):
+        index = write_smt(results, out / "smt")
+        lines += [
+            "## Solver obligations as SMT-LIB",
+            "",
+            f"Every obligation is in `smt/` as a standard SMT-LIB 2.6 file (the text cvc5 checked); "
+            f"`{index.relative_to(out).as_posix()}` maps each to its claim, the answers of z3 and cvc5, whether its "
+            "hypotheses alone are satisfiable, and the seconds per solver.",
+            "",
+        ]
     figs = _figures(out)
     if figs:
         lines += ["## Figures", ""]
