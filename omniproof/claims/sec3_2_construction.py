@@ -394,6 +394,8 @@ def check_eq15_ky():
 def check_eq15_ktheta():
     pl, dl = _lemmas("printed"), _lemmas("derived")
     obl = [pl["k_theta-nonneg"], pl["k_theta-pos"], dl["k_theta-nonneg"], dl["k_theta-pos"], pl["k_theta-pos-closed"]]
+    # positivity needs D strictly inside: from B strictly inside (eq. 13) when eta_1, eta_2 < 1
+    strict = [dl["C-strict"], dl["D-strict"]]
     w, rep = _replayed("k_theta-nonneg")
     replay_ok = rep is not None and rep.violated
     c = _comparisons()["k_theta"]
@@ -404,7 +406,11 @@ def check_eq15_ktheta():
         + _term_md(c)
         + "\n\nThe printed k_theta is DP_omega scaled by eta_3, without "
         "the division by theta_e that k_x (/x_e) and k_y (/y_e) have; with it, omega = omega_B + k_theta theta_e "
-        "is the third line of (15) (DE = k_theta theta_e, eq. 11)."
+        "is the third line of (15) (DE = k_theta theta_e, eq. 11).\n\n"
+        "Conditions of the derived k_theta (z3): >= 0 whenever D is in the octahedron and eta_3 in [0, 1] "
+        "(`k_theta-nonneg`); > 0 for theta_e != 0 when D is strictly inside and eta_3 > 0 (`k_theta-pos`); D is "
+        "strictly inside when B is (eq. 13) and eta_1, eta_2 < 1 (`C-strict`, `D-strict`):\n\n"
+        + obligations_markdown(strict)
     )
     if cex:
         md += f"\n\nCounterexample (z3 witness {w.result.seconds:.3f} s, replayed): {cex}"
@@ -413,11 +419,16 @@ def check_eq15_ktheta():
         f"printed k_theta >= 0: z3 {obl[0].status} ({obl[0].seconds:.3f} s), replay k_theta = "
         f"{_fmt(cex['k_theta']) if cex else 'n/a'} at theta_e = {_fmt(cex['theta_e']) if cex else 'n/a'}; "
         f"derived (/theta_e) >= 0 and > 0: {obl[2].status}, {obl[3].status} ({obl[2].seconds + obl[3].seconds:.3f} s)",
-        corrected_holds=obl[2].proved and obl[3].proved and _agreement("derived")["k_theta"] < 1e-12,
-        corrected="k_theta = eta_3(|theta_e|)[sign(theta_e)(V - |v_x| - |v_y|)/d - omega_B]/theta_e",
+        corrected_holds=obl[2].proved
+        and obl[3].proved
+        and all(r.proved for r in strict)
+        and _agreement("derived")["k_theta"] < 1e-12,
+        corrected="k_theta = eta_3(|theta_e|)[sign(theta_e)(V - |v_x| - |v_y|)/d - omega_B]/theta_e; it is >= 0, "
+        "and > 0 for theta_e != 0 when eta_1(|x_e|) < 1, eta_2(|y_e|) < 1 and eta_3(|theta_e|) > 0 "
+        "(with B strictly inside, eq. 13: then D is strictly inside)",
         counterexample=cex,
         details=md,
-        obligations=[*obl, w.result],
+        obligations=[*obl, *strict, w.result],
     )
 
 

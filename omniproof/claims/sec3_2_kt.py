@@ -11,9 +11,9 @@ from __future__ import annotations
 import z3
 
 from ..model import gains
-from ..proofs import chain
+from ..proofs import chain, invariance
 from ..proofs import kt_bound as kt_proofs
-from ..proofs.smt import ProofResult, chain_status, obligations_markdown, prove, zabs
+from ..proofs.smt import ProofResult, chain_status, obligations_markdown, prove, solver_status, zabs
 from ..symbolic import kt_bound
 from ..util.config import pick
 from . import Outcome, claim, decide
@@ -254,32 +254,120 @@ for _n in range(1, 7):
     )(_step_check(_n))
 
 
+# --------------------------------------------------------------------------------------------- the invariance
+
+
+_INV_ASSUMPTIONS = (
+    "the robot of Sec. 4: V = 2, d = 0.7, eps = 0.01, alpha = 1, mu = 0.99; any V(0) >= 0",
+    "k_t by (13), or by its closed form (claim eq14), for that V(0)",
+    chain.ASSUMPTIONS["eq5"],
+    "the derived law (15) (claim eq15-inside); eta values in [0, 1], eta = 0 at a zero error",
+    chain.ASSUMPTIONS["cos"],
+    chain.ASSUMPTIONS["sinc"] + "; sin(theta_e) = theta_e sin(theta_e)/theta_e",
+    "eta_1, eta_2, eta_3 continuous with eta(0) = 0, so the closed loop (7), (15) has continuous solutions on [0, inf)",
+)
+
+
+def _invariance() -> tuple[invariance.InvarianceProof, list[ProofResult], dict | None]:
+    """The inductive step on the paper's robot, and the mutation that shows its margin is needed."""
+    proof = invariance.prove_invariance()
+    too_large = invariance.level_lemma(kt_factor=3)
+    w = invariance.level_witness(kt_factor=3)
+    replay = invariance.replay_level_witness(w) if w.values else None
+    return proof, [too_large, w], replay
+
+
+@claim(
+    "eq13-invariance",
+    section="3.1-3.2",
+    statement="When the conditions k_x, k_y, k_theta, k_t > 0 are satisfied, we can infer Vdot <= 0 and V(t) <= V(0) "
+    "(Sec. 3.1) [used after (13) with the gains of (15): ... <= 1 - eps + d k_t sqrt(4V(t)) <= 1 - eps + 2 d k_t "
+    "sqrt(V(0)); the gains are >= 0 only while B is inside, which the chain is proving]",
+    method="solver proof",
+    assumptions=_INV_ASSUMPTIONS,
+)
+def _check_invariance() -> Outcome:
+    proof, side, replay = _invariance()
+    sc = chain.sinc_bound_check()
+    holds = _truth(proof.status)
+    if holds:
+        holds = sc.holds
+    too_large, w = side
+    teeth = (
+        f"With k_t three times the rule, `{too_large.name}` fails (z3 {too_large.status}, model {too_large.model}); "
+        f"on theta_e = 0 the state {w.model} has V(e) = {replay['V_e']:.4g} <= V(0) = {replay['V_0']:.4g} and, "
+        f"through the numpy law, load of B {replay['load_B']:.6f} > 1."
+        if replay
+        else f"With k_t three times the rule: `{too_large.name}` z3 {too_large.status}, witness z3 {w.status}."
+    )
+    details = (
+        "The inductive step, as obligations on the robot of Sec. 4 (for every V(0) >= 0):\n\n"
+        "* A: with k_t by (13) or its closed form, {V <= V(0)} lies in S_eps = {d k_t sqrt(4V) < eps}, and B is "
+        "strictly inside on S_eps;\n"
+        "* B: wherever B is in the closed octahedron, the derived law (15) has every step pointing the way of its "
+        "error, so Vdot = -(x_e BC + y_e CD + theta_e DE / k_t) <= 0.\n\n"
+        + obligations_markdown(proof.lemmas)
+        + "\n\n"
+        + invariance.INVARIANCE_ARGUMENT
+        + "\n\n"
+        + f"|sin x / x| <= 1 (z3 has no sine) is checked separately: {sc.holds}. "
+        + teeth
+        + "\n\n"
+        + obligations_markdown(side)
+    )
+    ce = next(({"lemma": r.name, **r.values} for r in proof.lemmas if r.refuted and r.values), None)
+    return decide(
+        holds,
+        f"inductive step on the Sec. 4 robot: B strictly inside on {{V <= V(0)}} and Vdot <= 0 there under (15): "
+        f"{len(proof.lemmas)} obligations {proof.status} ({proof.seconds:.3f} s z3), for k_t by (13) and by the "
+        "closed form; forward invariance by the first-exit-time argument"
+        + (f"; k_t x 3 breaks it (replayed load of B {replay['load_B']:.4f})" if replay else ""),
+        counterexample=ce,
+        details=details,
+        obligations=[*proof.lemmas, *side],
+        data={
+            "robot": {k: str(getattr(invariance.PAPER_ROBOT, k)) for k in ("V", "d", "eps", "alpha", "mu")},
+            "argument": "forward invariance of {V <= V(0)}: first exit time, with the margin of (13)",
+            "mutation_kt_x3": {"level": too_large.status, "witness": w.status, "replay": replay},
+            "sinc_bound_holds": sc.holds,
+        },
+    )
+
+
 @claim(
     "eq13-B-inside",
     section=_SEC,
     statement="If the condition (13) holds, OB is in the octahedron. We can prove this result as follows: ... < 1",
     method="solver proof",
-    assumptions=tuple(
-        chain.ASSUMPTIONS[k] for k in ("pos", "kt", "eq5", "eps", "cos", "sinc", "lyap", "Vdecr", "eq13", "mu")
+    assumptions=tuple(chain.ASSUMPTIONS[k] for k in ("pos", "kt", "eq5", "eps", "cos", "sinc", "lyap", "eq13", "mu"))
+    + (
+        "V(t) <= V(0) along the closed loop: discharged by claim eq13-invariance (forward invariance of "
+        "{V <= V(0)} under (15), with the obligations of the inductive step)",
     ),
 )
 def _check_B_inside() -> Outcome:
     P = chain.prove_chain()
+    inv, _, _ = _invariance()
     sc = chain.sinc_bound_check()
     n = pick(20_000, 2_000)
     samples = [chain.sample_load_B(n, seed=1313, kt_rule="eq13"), chain.sample_load_B(n, seed=1414, kt_rule="eq14")]
-    holds = _truth(P.status)
+    all_lemmas = [r for s in P.steps for r in s.lemmas] + [P.conclusion]
+    holds = _truth(solver_status([*all_lemmas, *inv.lemmas]))
     if holds:
         holds = sc.holds
     if holds and not all(s.all_inside for s in samples):
         holds = None  # a sample outside would contradict the proof: the model, not the paper, is then in doubt
-    all_lemmas = [r for s in P.steps for r in s.lemmas] + [P.conclusion]
     details = (
         "Chaining the six steps (claims eq13-chain-1 .. eq13-chain-6): T0 <= T1 <= T2 <= T3 <= T4 < T5 < 1, so the "
         "load of B = OA + AB is < 1 (in fact <= 1 - eps + mu eps): B is strictly inside the octahedron. "
         f"Step 5 also holds with k_t from the closed form (z3 {P.step5_eq14.status}), "
-        "so B is inside for either k_t.\n\n"
+        "so B is inside for either k_t. Step 4 uses V(t) <= V(0), which needs the gains of (15) >= 0, which "
+        "needs B inside: the circle is closed by the inductive step of claim eq13-invariance (on {V <= V(0)}, B is "
+        f"strictly inside and Vdot <= 0 under (15); z3 {inv.status}) and the forward invariance of {{V <= V(0)}}."
+        "\n\n"
         + obligations_markdown(all_lemmas)
+        + "\n\nThe inductive step (claim eq13-invariance):\n\n"
+        + obligations_markdown(inv.lemmas)
         + "\n\nSampling cross-check through the numpy controller (evidence, not proof): "
         + "; ".join(
             f"k_t by {s.kt_rule}: {s.n} states (seed {s.seed}), max load of B {s.max_load_B:.4f}, "
@@ -290,10 +378,10 @@ def _check_B_inside() -> Outcome:
     return decide(
         holds,
         f"six steps proved by z3 and chained ({sum(r.seconds for r in all_lemmas):.3f} s); "
-        "also with the closed-form k_t; "
+        "also with the closed-form k_t; V(t) <= V(0) by the invariance of {V <= V(0)} (eq13-invariance); "
         f"sampling max load of B {max(s.max_load_B for s in samples):.3f} < 1",
         details=details,
-        obligations=all_lemmas + [P.step5_eq14],
+        obligations=[*all_lemmas, P.step5_eq14, *inv.lemmas],
         data={
             "samples": [
                 {

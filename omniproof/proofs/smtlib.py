@@ -19,7 +19,7 @@ from fractions import Fraction
 
 import z3
 
-__all__ = ["to_smtlib", "logic_of", "free_constants", "SMTLIB_SYMBOLS"]
+__all__ = ["to_smtlib", "logic_of", "free_constants", "evaluate", "SMTLIB_SYMBOLS"]
 
 _OPS = {
     z3.Z3_OP_ADD: "+",
@@ -236,3 +236,77 @@ def to_smtlib(
     lines += [f"(assert {show(h)})" for h in hypotheses]
     lines += [f"(assert {show(goal)})", "(check-sat)"]
     return "\n".join(lines) + "\n"
+
+
+def evaluate(term: z3.ExprRef, env: dict) -> object:
+    """Evaluate a z3 term of the exported fragment in floating point, vectorised: ``env`` maps each variable
+    name to a number or a numpy array (broadcast together).  The very term the solvers get, read by the same
+    walk as :func:`to_smtlib` (used to compare the z3 form of a law with the numpy form at many points).
+
+    Division follows IEEE (x/0 is inf or nan), where SMT-LIB leaves it unspecified: compare only where the
+    divisor is nonzero.
+    """
+    import numpy as np
+
+    order, _, consts = _walk([term])
+    missing = sorted(set(consts) - set(env))
+    if missing:
+        raise ValueError(f"evaluate: no value for the variable(s) {', '.join(missing)}")
+    val: dict[int, object] = {}
+
+    def get(e: z3.ExprRef) -> object:
+        if z3.is_rational_value(e):
+            return e.numerator_as_long() / e.denominator_as_long()
+        kind = e.decl().kind()
+        if kind == z3.Z3_OP_TRUE:
+            return True
+        if kind == z3.Z3_OP_FALSE:
+            return False
+        if kind == z3.Z3_OP_UNINTERPRETED:
+            return np.asarray(env[e.decl().name()], dtype=float)
+        return val[e.get_id()]
+
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for e in order:
+            kind = e.decl().kind()
+            a = [get(c) for c in e.children()]
+            if kind == z3.Z3_OP_ADD:
+                out = sum(a[1:], a[0])
+            elif kind == z3.Z3_OP_SUB:
+                out = a[0] - sum(a[1:], 0.0) if len(a) > 1 else a[0]
+            elif kind == z3.Z3_OP_UMINUS:
+                out = -a[0]
+            elif kind == z3.Z3_OP_MUL:
+                out = a[0]
+                for x in a[1:]:
+                    out = out * x
+            elif kind == z3.Z3_OP_DIV:
+                out = np.divide(a[0], a[1])
+            elif kind == z3.Z3_OP_POWER:
+                out = a[0] ** _power_exponent(e)
+            elif kind == z3.Z3_OP_ITE:
+                out = np.where(a[0], a[1], a[2])
+            elif kind in (z3.Z3_OP_LE, z3.Z3_OP_LT, z3.Z3_OP_GE, z3.Z3_OP_GT, z3.Z3_OP_EQ, z3.Z3_OP_DISTINCT):
+                op = {
+                    z3.Z3_OP_LE: np.less_equal,
+                    z3.Z3_OP_LT: np.less,
+                    z3.Z3_OP_GE: np.greater_equal,
+                    z3.Z3_OP_GT: np.greater,
+                    z3.Z3_OP_EQ: np.equal,
+                    z3.Z3_OP_DISTINCT: np.not_equal,
+                }[kind]
+                out = op(a[0], a[1])
+            elif kind == z3.Z3_OP_AND:
+                out = np.logical_and.reduce(np.broadcast_arrays(*a))
+            elif kind == z3.Z3_OP_OR:
+                out = np.logical_or.reduce(np.broadcast_arrays(*a))
+            elif kind == z3.Z3_OP_NOT:
+                out = np.logical_not(a[0])
+            elif kind == z3.Z3_OP_IMPLIES:
+                out = np.logical_or(np.logical_not(a[0]), a[1])
+            elif kind == z3.Z3_OP_XOR:
+                out = np.logical_xor(a[0], a[1])
+            else:  # pragma: no cover - _walk rejects every other operator
+                raise TypeError(f"cannot evaluate operator {e.decl().name()!r}")
+            val[e.get_id()] = out
+    return get(term)
