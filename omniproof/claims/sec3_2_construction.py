@@ -17,6 +17,7 @@ import sympy as sp
 from ..model.controller import control, control_eq9
 from ..model.eta import check_eta, eta_clip, eta_step
 from ..proofs.construction import all_lemmas, chain_inside, replay_witness, witness, witness_chain
+from ..proofs.law_forms import OUTPUTS
 from ..proofs.smt import ProofResult, obligations_markdown
 from ..simulation.eq15_sampling import LOAD_TOL, inside_sampling
 from ..simulation.eq15_sampling import SAMPLES as INSIDE_SAMPLES
@@ -438,6 +439,44 @@ def check_eq15_ktheta():
 # --------------------------------------------------------------------------------------------------
 
 
+def _forms(variant: str, witnesses=None):
+    """The z3, numpy and sympy forms of the law compared (:func:`omniproof.proofs.law_forms.law_agreement`)."""
+    from ..proofs.law_forms import law_agreement
+
+    return law_agreement(variant, n_random=pick(2000, 400), witnesses=witnesses)
+
+
+def _forms_line(forms) -> str:
+    worst = max((v for d in forms.max_diff.values() for v in d.values()), default=0.0)
+    return (
+        f"the {', '.join(forms.forms)} forms of the law {'agree' if forms.agree else 'DISAGREE'} at "
+        f"{forms.n_witness} solver witnesses and {forms.n_random} random states (max rel. diff {worst:.1e})"
+    )
+
+
+def _forms_md(forms) -> str:
+    rows = ["| form | " + " | ".join(OUTPUTS) + " |", "|---|" + "---|" * len(OUTPUTS)]
+    for f, d in forms.max_diff.items():
+        rows.append(f"| {f} vs {forms.forms[0]} | " + " | ".join(f"{d[k]:.1e}" for k in OUTPUTS) + " |")
+    return (
+        f"One law, three forms (`omniproof.proofs.law_forms`): the z3 terms the lemmas are about, the numpy law "
+        f"the simulations run and the sympy derivation, {forms.variant}, compared at every solver witness "
+        f"({forms.n_witness}) and {forms.n_random} random states (seed {forms.seed}); largest relative "
+        f"differences (tolerance {forms.tol:g}):\n\n" + "\n".join(rows)
+    )
+
+
+def _forms_data(forms) -> dict:
+    return {
+        "forms": list(forms.forms),
+        "agree": forms.agree,
+        "n_witness": forms.n_witness,
+        "n_random": forms.n_random,
+        "seed": forms.seed,
+        "max_diff": forms.max_diff,
+    }
+
+
 @claim(
     "eq15-inside",
     section=_SEC,
@@ -457,15 +496,18 @@ def check_eq15_inside():
     names = ("C-closed", "D-closed", "E-closed", "C-strict", "D-strict", "E-strict")
     obl = [dl[n] for n in names] + [w.result]
     holds = {"proved": True, "counterexample": False}.get(ch.status)
+    forms = _forms("derived")
+    if holds and not forms.agree:
+        holds = None  # the proved z3 law is then not the simulated numpy law
     total = sum(r.seconds for r in obl)
     return decide(
         holds,
         f"chain B strictly inside => C, D, E in eq. (3): {ch.status}; strictly inside if every eta < 1: "
-        f"{ch.strict_status}; 7 obligations, {total:.3f} s z3 in all",
+        f"{ch.strict_status}; 7 obligations, {total:.3f} s z3 in all; {_forms_line(forms)}",
         details=obligations_markdown(obl) + "\n\nEach lemma quantifies over every point Q of the octahedron, so they "
         "chain: B strictly inside (eq. 13) => C closed => D closed => E closed. The last row is a monolithic "
-        "cross-check on the chain with v_xr = v_yr = 0.",
-        data={"chain": ch.status, "strict_chain": ch.strict_status},
+        "cross-check on the chain with v_xr = v_yr = 0.\n\n" + _forms_md(forms),
+        data={"chain": ch.status, "strict_chain": ch.strict_status, "law_forms": _forms_data(forms)},
         obligations=obl,
     )
 
@@ -528,14 +570,19 @@ def check_eq15_printed_inside():
     else:
         holds = None
     cex = _cex(w, rep) if rep is not None and rep.violated else None
+    forms = _forms("printed", [*pl.values(), w.result])
+    if not forms.agree:
+        holds = None  # the z3 witness would then not be about the law the replay runs
     return decide(
         holds,
         f"printed chain: {ch.status}; witness (z3 {w.result.seconds:.3f} s) replayed: load of E "
-        f"{_fmt(cex['load_E']) if cex else 'n/a'} > 1 with B load {_fmt(cex['load_B']) if cex else 'n/a'}",
+        f"{_fmt(cex['load_E']) if cex else 'n/a'} > 1 with B load {_fmt(cex['load_B']) if cex else 'n/a'}; "
+        + _forms_line(forms),
         counterexample=cex,
         details=obligations_markdown(obl)
-        + f"\n\nCounterexample replayed through `omniproof.control(variant='printed')`: {cex}",
-        data={"chain": ch.status},
+        + f"\n\nCounterexample replayed through `omniproof.control(variant='printed')`: {cex}\n\n"
+        + _forms_md(forms),
+        data={"chain": ch.status, "law_forms": _forms_data(forms)},
         obligations=obl,
     )
 
