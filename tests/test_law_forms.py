@@ -65,3 +65,16 @@ def test_random_states_keep_B_inside():
     st = random_states(500, seed=3)
     bx, by, bw = st.B()
     assert np.all((np.abs(bx) + np.abs(by) + st.d * np.abs(bw)) / st.V < 1 + 1e-12)
+
+
+def test_a_form_built_for_one_robot_is_compared_on_that_robots_states(monkeypatch):
+    """A per-robot form (as ray casting on one base will be) sees only states with the robot's V, d."""
+    seen = []
+
+    def one_robot(st, variant):
+        seen.append((set(np.unique(st.V)), set(np.unique(st.d))))
+        return numpy_form(st, variant)
+
+    monkeypatch.setitem(FORMS, "one-robot", one_robot)
+    a = law_agreement("derived", n_random=50, forms=("numpy", "one-robot"), robot=(2.0, 0.7))
+    assert a.agree and a.n_witness == 0 and seen == [({2.0}, {0.7})]

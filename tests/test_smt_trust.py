@@ -280,3 +280,25 @@ def test_every_smt_file_is_standard_and_cvc5_rereads_it_with_the_recorded_answer
         assert text.rstrip().splitlines()[-1] == "(check-sat)", e["file"]
         assert cvc5_check(text).status == e["cvc5"], e["file"]
         assert _z3_answer(text) == e["z3"], e["file"]
+
+
+def test_a_check_that_names_no_obligations_is_still_held_to_the_rule(monkeypatch):
+    """A claim whose check calls prove() but passes nothing to decide() gets the rule from run_claim: here cvc5
+    (stubbed) contradicts z3, so the claim is inconclusive and the obligation is in data.obligations."""
+    import omniproof.claims as claims
+    from omniproof.proofs import second_solver
+
+    sat = second_solver.SecondSolverResult("counterexample", 0.0)
+    monkeypatch.setattr(smt, "cvc5_check", lambda text, budgets: sat)
+    x = z3.Real("x_forgotten")
+
+    def check():
+        r = prove("forgotten", hypotheses=[x > 3], conclusion=x > 2)
+        return decide(r.status == "proved", "z3 says so")
+
+    reg = dict(claims.registry())
+    reg["eq-forgot"] = Claim("eq-forgot", "0", "a check that forgets its obligations", "solver proof", (), check)
+    monkeypatch.setattr(claims, "_REGISTRY", reg)
+    r = claims.run_claim("eq-forgot")
+    assert r.verdict == "inconclusive" and r.evidence.startswith("INCONCLUSIVE: z3 and cvc5 disagree on forgotten")
+    assert [o["name"] for o in r.data["obligations"]] == ["forgotten"] and r.proofs[0].cvc5 == "counterexample"

@@ -15,7 +15,8 @@ Verdicts
 Methods (kinds of evidence, kept apart)
 ---------------------------------------
 ``symbolic identity`` (sympy simplification to zero plus random numeric evaluation),
-``solver proof`` (z3: the negation is unsat), ``sampling`` (random points; evidence, not proof),
+``solver proof`` (z3: the negation is unsat; cvc5 agrees or is undecided; the hypotheses are satisfiable;
+see :func:`decide`), ``sampling`` (random points; evidence, not proof),
 ``simulation`` (integrated trajectories; evidence, not proof), ``text consistency`` (the printed
 text compared with itself or with the derivation).
 
@@ -94,6 +95,21 @@ class Outcome:
             raise ValueError(f"verdict must be one of {VERDICTS}; got {self.verdict!r}")
 
 
+def _gate(out: Outcome, obligations: Sequence[ProofResult]) -> Outcome:
+    """``out`` resting on ``obligations`` by the rule of :func:`omniproof.proofs.smt.solver_status`: inconclusive
+    on a disagreement between z3 and cvc5 or a vacuous proof; the obligations kept in ``data``."""
+    proofs = tuple(unique_results(obligations))
+    summary = solver_summary(proofs)
+    data = dict(out.data)
+    data["obligations"] = [r.to_dict() for r in proofs]
+    data["solvers"] = summary.to_dict()
+    if summary.status == "inconclusive":
+        evidence = f"{summary.note}; {out.evidence}"
+        return Outcome("inconclusive", evidence, out.details, out.corrected, None, data, proofs)
+    return Outcome(out.verdict, f"{out.evidence} [{summary.note}]", out.details, out.corrected,
+                   out.counterexample, data, proofs)  # fmt: skip
+
+
 def decide(
     printed_holds: bool | None,
     evidence: str,
@@ -116,7 +132,8 @@ def decide(
     of them makes the verdict inconclusive, whatever the truth values say; the evidence line then starts
     with the reason, otherwise it ends with who decided what (:attr:`SolverSummary.note`).  They are kept
     in ``data["obligations"]`` ({name, z3, cvc5, hypotheses_sat, seconds, ...} each) and
-    ``data["solvers"]`` (the counts).
+    ``data["solvers"]`` (the counts).  A check that names no obligations but asks the solvers gets the same
+    rule applied by :func:`run_claim` to every obligation it asked.
     """
     data = dict(data or {})
     proofs: tuple[ProofResult, ...] = ()
@@ -268,6 +285,8 @@ def run_claim(claim_id: str) -> ClaimResult:
         except Exception as exc:  # noqa: BLE001 - a crashing check is reported, not hidden
             error = f"{type(exc).__name__}: {exc}"
             out = Outcome("inconclusive", f"check crashed: {error}", details="```\n" + traceback.format_exc() + "```")
+    if asked and not out.proofs and error is None and "obligations" not in out.data:
+        out = _gate(out, [r for _, r in asked])  # a check that asked the solvers but named no obligations
     seconds = time.perf_counter() - t0
     return ClaimResult(
         c.id,

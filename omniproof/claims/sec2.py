@@ -188,7 +188,8 @@ def check_eq2_eq3():
     times = ", ".join(f"{p.name}: {p.status} in {p.seconds * 1000:.0f} ms" for p in proofs)
     details = (
         "Eq. (2): $v_w = W(d) u$ with $W(d) = " + sp.latex(wheel_matrix(d_s)) + "$.\n\n"
-        "Obligations (z3, each stated as *a violation exists*; `unsat` proves it), for all $V > 0$, $d > 0$:\n\n"
+        "Obligations (hypotheses => conclusion; z3 `unsat` on the negation proves it, cvc5 re-checks), for all "
+        "$V > 0$, $d > 0$:\n\n"
         "1. $\\bigwedge_i |v_{iw}| \\le V \\wedge \\neg(3)$ — " + fwd.status + "\n"
         "2. $(3) \\wedge \\neg \\bigwedge_i |v_{iw}| \\le V$ — " + bwd.status + "\n\n"
         f"Solver: {times}.\n\n" + obligations_markdown(proofs) + "\n\n"

@@ -101,7 +101,7 @@ class ChainStep:
     assumptions : tuple of str
         Keys of :data:`ASSUMPTIONS` the lemmas use.
     lemmas : tuple of ProofResult
-        The z3 obligations (each "a violation exists"; ``proved`` = unsat).
+        The obligations (hypotheses => conclusion; ``proved``: z3 unsat, cvc5 not contradicting, hypotheses sat).
     status : str
         :func:`omniproof.proofs.smt.chain_status` of the lemmas.
     """

@@ -7,7 +7,10 @@ a chain of small terms built so that each step lemma quantifies over every point
 sympy form is derived geometrically (solving the boundary equations for M, N, P).  A generated form would
 only be as right as its generator; three independent forms that agree are evidence that each is the law.
 A further form registers with :func:`register_form` (for example the ray casting on a general polytope of the
-model layer, or a compiled kernel) and is then compared too.
+model layer, or a compiled kernel) and is then compared too: a function of (:class:`LawStates`, variant) that
+returns the six outputs; a form built for one robot (one wheel layout, V, d) is compared on the random states of
+that robot (``law_agreement(..., robot=(V, d), forms=("numpy", "raycast"))``; the ray casting of the mecanum
+base with ``L_x + L_y = d`` is the derived law).
 
 Every form maps a batch of states (:class:`LawStates`: the errors, the reference inputs, V, d, k_t and the
 three eta functions) to the inputs and gains ``v_x, v_y, omega, k_x, k_y, k_theta`` of (15) (``variant``
@@ -190,12 +193,15 @@ def register_form(name: str, fn: Callable[[LawStates, str], dict[str, np.ndarray
 _ETA_RANDOM = (np.tanh, lambda x: x / (1.0 + x), lambda x: -np.expm1(-x))
 
 
-def random_states(n: int, seed: int) -> LawStates:
+def random_states(n: int, seed: int, *, V: float | None = None, d: float | None = None) -> LawStates:
     """Random states: B anywhere strictly inside the octahedron (as (13) makes it), errors N(0, 1.5^2),
-    V in [0.5, 3], d in [0.2, 1.5], k_t in [1e-4, 0.5]; eta = tanh, x/(1+x), 1 - exp(-x) (distinct slots)."""
+    V in [0.5, 3], d in [0.2, 1.5] (or the given V, d: one robot, for a form that is built per robot),
+    k_t in [1e-4, 0.5]; eta = tanh, x/(1+x), 1 - exp(-x) (distinct slots)."""
     n = check_int("n", n, 1)
     rng = np.random.default_rng(seed)
-    V, d = rng.uniform(0.5, 3.0, n), rng.uniform(0.2, 1.5, n)
+    Vr, dr = rng.uniform(0.5, 3.0, n), rng.uniform(0.2, 1.5, n)
+    V = Vr if V is None else np.full(n, float(V))
+    d = dr if d is None else np.full(n, float(d))
     kt = rng.uniform(1e-4, 0.5, n)
     xe, ye, te = (rng.normal(0.0, 1.5, n) for _ in range(3))
     u = rng.dirichlet((1.0, 1.0, 1.0, 1.0), n)[:, :3] * rng.choice([-1.0, 1.0], (n, 3))
@@ -383,6 +389,7 @@ def law_agreement(
     witnesses: Iterable[ProofResult] | None = None,
     tol: float = 1e-9,
     forms: Iterable[str] | None = None,
+    robot: tuple[float, float] | None = None,
 ) -> FormAgreement:
     """Compare every form of :data:`FORMS` with the numpy form at random states and at solver witnesses.
 
@@ -396,14 +403,21 @@ def law_agreement(
         :func:`omniproof.proofs.construction.all_lemmas`, and the witness on the whole chain of (15)).
     tol : float
         Largest relative difference counted as agreement.
+    forms : iterable of str, optional
+        Names in :data:`FORMS` (the first is the reference; default all, numpy first).
+    robot : (V, d), optional
+        One robot for every random state (for a form built per robot, such as ray casting on one base).
     """
     variant = check_choice("variant", variant, ("derived", "printed"))
+    if witnesses is None and robot is not None:
+        witnesses = []  # the witnesses have robots of their own
     if witnesses is None:
         from .construction import all_lemmas, witness_chain
 
         witnesses = [*all_lemmas(variant).values(), witness_chain(variant).result]
     wstates = witness_states(witnesses)
-    states = [random_states(n_random, seed), *wstates]
+    V, d = robot if robot is not None else (None, None)
+    states = [random_states(n_random, seed, V=V, d=d), *wstates]
     names = tuple(forms or FORMS)
     diffs, worst = compare_forms(states, variant, names)
     agree = all(v <= tol for d in diffs.values() for v in d.values())

@@ -140,7 +140,8 @@ def write_report(results: list[ClaimResult], outdir: str | Path) -> Path:
         "# omniproof report",
         "",
         "Machine checks of *Trajectory Tracking Control for Omnidirectional Mobile Robots with Input Constraints*.",
-        "Kinds of evidence are kept apart: *solver proof* (z3, the negation is unsat), *symbolic identity* "
+        "Kinds of evidence are kept apart: *solver proof* (z3, the negation is unsat; cvc5 re-checks the SMT-LIB text "
+        "in `smt/`; the hypotheses alone are satisfiable), *symbolic identity* "
         "(sympy simplification to zero plus random numeric evaluation), *sampling* and *simulation* "
         "(evidence, not proof), *text consistency* (the printed text against itself or the derivation).",
         "",
