@@ -69,26 +69,27 @@ def test_bench_seed_and_threads_checked_first(capsys):
 
 def test_bench_proofs_prints_seconds_per_proof(capsys, monkeypatch):
     """`bench --proofs --json` times the obligations the claim checks ask, for z3 and cvc5 (figures only; no
-    speed is asserted).  Here only the chain claims of Sec. 3.2 run, to keep the test short."""
+    speed is asserted).  Here only eq13-chain-1 runs (it asks every obligation of the Sec. 3.2 chain)."""
     import json
 
     from omniproof.claims import obligations
     from omniproof.cli import main
+    from omniproof.proofs.bench import format_proof_bench, run_proof_bench
 
-    chain_ids = [f"eq13-chain-{n}" for n in range(1, 7)] + ["eq13-B-inside"]
-    monkeypatch.setattr(obligations, "solver_claim_ids", lambda: chain_ids)
+    monkeypatch.setattr(obligations, "solver_claim_ids", lambda: ["eq13-chain-1"])
     assert main(["bench", "--proofs", "--repeat", "1", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["obligations"] == len(out["timings"]) >= 12
+    assert out["obligations"] == len(out["timings"]) == 12
     assert out["seconds_per_proof"] > 0 and out["cvc5_total_median_seconds"] > 0
-    assert {t["status"] for t in out["timings"]} <= {"proved", "counterexample"}
+    assert {t["status"] for t in out["timings"]} == {"proved", "counterexample"}
     assert {t["cvc5"] for t in out["timings"]} <= {"proved", "counterexample", "unknown"}
-    assert {t["group"] for t in out["timings"]} <= set(chain_ids)
-    chain = [t for t in out["timings"] if t["name"].startswith("chain-") and "without" not in t["name"]]
-    assert chain and all(t["status"] == "proved" for t in chain)
-    assert all(t["cvc5_median_seconds"] >= 0 for t in out["timings"])
-    assert main(["bench", "--proofs", "--repeat", "1"]) == 0
-    assert "cvc5" in capsys.readouterr().out
+    assert {t["group"] for t in out["timings"]} == {"eq13-chain-1"}
+    chain = [t for t in out["timings"] if "without" not in t["name"]]
+    assert all(t["status"] == "proved" for t in chain)
+    from omniproof.cli.bench import verify_obligations
+
+    text = format_proof_bench(run_proof_bench(verify_obligations(["eq13-chain-6"])[-2:], 2))
+    assert "median of 2 run(s)" in text and "cvc5" in text and "chain-6" in text
 
 
 def test_bench_proofs_lists_every_obligation_that_verify_runs(claim_result):
