@@ -46,7 +46,7 @@ def test_every_registered_claim_is_well_formed():
 
 def test_claim_ids_carry_the_paper_numbering():
     for cid in registry():
-        assert cid.startswith(("eq", "sec", "mc-")), cid
+        assert cid.startswith(("eq", "sec", "mc-", "layout-")), cid  # layout-<name>-...: issue 8
 
 
 def test_registry_order_follows_the_paper_not_the_import_order():

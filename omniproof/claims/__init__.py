@@ -20,7 +20,8 @@ Methods (kinds of evidence, kept apart)
 text compared with itself or with the derivation).
 
 Layer 5, the claims: this registry and one module of checks per part of the paper (``sec2``, ``sec3_1``,
-``sec3_2_kt``, ``sec3_2_construction``, ``sec4``, ``montecarlo``).
+``sec3_2_kt``, ``sec3_2_construction``, ``sec4``, ``montecarlo``), and ``layouts`` (the paper's statements on
+other wheel layouts).
 
 May import: :mod:`omniproof.util`, :mod:`omniproof.model`, :mod:`omniproof.symbolic`, :mod:`omniproof.proofs`,
 :mod:`omniproof.simulation`; never the report or the command line.
@@ -53,7 +54,7 @@ VERDICTS = ("verified", "corrected", "refuted", "inconclusive")
 METHODS = ("symbolic identity", "solver proof", "sampling", "simulation", "text consistency")
 
 # Modules that register claims, in the paper's reading order.
-_CLAIM_MODULES = ("sec2", "sec3_1", "sec3_2_kt", "sec3_2_construction", "sec4", "montecarlo")
+_CLAIM_MODULES = ("sec2", "sec3_1", "sec3_2_kt", "sec3_2_construction", "sec4", "montecarlo", "layouts")
 
 
 @dataclass(frozen=True)

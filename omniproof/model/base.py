@@ -144,7 +144,9 @@ class OmniBase:
     The object is immutable; two bases with the same exact rows and limits are equal.
     """
 
-    __slots__ = ("matrix", "limits", "exact_matrix", "exact_limits", "name", "_axis", "_scaled", "__weakref__")
+    __slots__ = (
+        "matrix", "limits", "exact_matrix", "exact_limits", "name", "_axis", "_rays", "__weakref__"
+    )  # fmt: skip
 
     def __init__(self, matrix: Any, limits: Any, *, name: str = "custom") -> None:
         rows = _exact_rows(matrix)
@@ -176,7 +178,9 @@ class OmniBase:
             idx = np.flatnonzero(fm[:, k] != 0.0)
             axis.append((idx, np.abs(fm[idx, k]), np.sign(fm[idx, k])))
         object.__setattr__(self, "_axis", tuple(axis))
-        object.__setattr__(self, "_scaled", fm / fl[:, None])
+        # the same as column arrays for the law's kernel: rows, V_i, sign(a_ik), 1/|a_ik| (see raycast._base_core)
+        rays = tuple((idx, fl[idx, None], sg[:, None], 1.0 / mg[:, None]) for idx, mg, sg in axis)
+        object.__setattr__(self, "_rays", rays)
 
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError(f"OmniBase is immutable; cannot set {key!r}")
@@ -253,8 +257,9 @@ class OmniBase:
         return self._load(vx, vy, omega)
 
     def _load(self, vx, vy, omega) -> np.ndarray:
-        """Unvalidated :meth:`load` (the simulators' inner loop)."""
-        return np.abs(_rows_dot(self._scaled, vx, vy, omega)).max(axis=0)
+        """Unvalidated :meth:`load` (the simulators' inner loop): ``|a_i . u| / V_i``, the same bits as the kernel."""
+        w = _rows_dot(self.matrix, vx, vy, omega)
+        return (np.abs(w) / self.limits.reshape((-1,) + (1,) * (w.ndim - 1))).max(axis=0)
 
     def reference_load(self, vxr: Any, vyr: Any, wr: Any) -> np.ndarray:
         """``max(load(v_xr, v_yr, omega_r), load(v_xr, v_yr, -omega_r))``: what the reference condition bounds.
@@ -279,13 +284,14 @@ class OmniBase:
         return self._ray(qx, qy, qw, axis, s)
 
     def _ray(self, qx, qy, qw, axis: int, s, scale: float = 1.0) -> np.ndarray:
-        """Unvalidated :meth:`ray_length` (in ``scale * P`` when ``scale != 1``)."""
-        idx, mag, sgn = self._axis[axis]
+        """Unvalidated :meth:`ray_length` (in ``scale * P`` when ``scale != 1``); the arithmetic of the law's kernel
+        :func:`omniproof.model.raycast._base_core`: ``(V_i - s sign(a_ik) a_i . Q) * (1/|a_ik|)``."""
+        idx, lim, sgn, inv = self._rays[axis]
         A = self.matrix[idx]
-        shape = (-1,) + (1,) * max(np.ndim(qx), np.ndim(qy), np.ndim(qw), np.ndim(s))
         aq = _rows_dot(A, qx, qy, qw)
-        lim = self.limits[idx] if scale == 1.0 else scale * self.limits[idx]
-        t = (lim.reshape(shape) - s * sgn.reshape(shape) * aq) / mag.reshape(shape)
+        shape = (-1,) + (1,) * (aq.ndim - 1)
+        lim = lim if scale == 1.0 else scale * lim
+        t = (lim.reshape(shape) - s * sgn.reshape(shape) * aq) * inv.reshape(shape)
         return np.maximum(t.min(axis=0), 0.0)
 
     # ------------------------------------------------------------------------------------ exact geometry

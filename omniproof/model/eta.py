@@ -32,6 +32,8 @@ __all__ = [
     "eta_exp",
     "eta_clip",
     "eta_step",
+    "EtaPerRobot",
+    "resolve_eta",
 ]
 
 EtaFunction = Callable[[np.ndarray], np.ndarray]
@@ -152,3 +154,42 @@ def get_eta(eta: str | EtaFunction, name: str = "eta") -> EtaFunction:
     if not res.paper:
         raise ValueError(f"{name} breaks the properties of Sec. 3.2: " + "; ".join(res.problems))
     return eta
+
+
+class EtaPerRobot:
+    """One eta per robot, by name (``ETAS`` only): ``eta(x)[..., j] = ETAS[names[j]](x[..., j])``.
+
+    Lets robots with different etas share one simulator call (the Monte Carlo on a base); elementwise, so a
+    robot's values are those of its own eta.
+    """
+
+    def __init__(self, names, param: str = "eta") -> None:
+        names = tuple(names)
+        bad = [n for n in names if n not in ETAS]
+        if not names or bad:
+            raise ValueError(f"{param} per robot must be names in {', '.join(map(repr, ETAS))}; got {bad or names!r}")
+        self.names = names
+        arr = np.array(names)
+        self._masks = tuple((ETAS[n], np.flatnonzero(arr == n)) for n in sorted(set(names)))
+        self._one = ETAS[names[0]] if len(self._masks) == 1 else None
+        self.__name__ = "per-robot"
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        if x.shape[-1:] != (len(self.names),):
+            raise ValueError(f"eta per robot expects a last axis of {len(self.names)} robots; got shape {x.shape}")
+        if self._one is not None:
+            return self._one(x)
+        out = np.empty_like(x)
+        for fn, m in self._masks:
+            out[..., m] = fn(x[..., m])
+        return out
+
+
+def resolve_eta(eta, name: str, n: int) -> EtaFunction:
+    """:func:`get_eta`, or :class:`EtaPerRobot` for a sequence of ``n`` names (one per robot)."""
+    if isinstance(eta, (list, tuple, np.ndarray)):
+        if len(eta) != n:
+            raise ValueError(f"{name} per robot must have one name per robot ({n}); got {len(eta)}")
+        return EtaPerRobot(eta, name)
+    return get_eta(eta, name)

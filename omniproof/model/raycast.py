@@ -121,9 +121,27 @@ def _base_core(xe, ye, te, vxr, vyr, wr, base: OmniBase, kt, eta1, eta2, eta3, o
     ``scaled`` marks where ``outside="scale"`` replaced B by :func:`pull_back` (None otherwise).  With
     ``outside="record"`` a B outside P is used as it is: every ray length is then clamped to 0, the input is B
     (outside P), and the caller records the violation.
+
+    The rim speeds ``a_i . Q`` of the current point are kept as one ``(n, N)`` array and updated by
+    ``a_ik step`` after each step (the same numbers as :meth:`OmniBase.ray_length` up to rounding).  Every
+    operation is elementwise over robots, so a robot's numbers do not depend on the batch it runs in.
     """
-    ax, ay, wB = point_B(xe, ye, te, vxr, vyr, wr, kt)
-    load_B = base._load(ax, ay, wB)
+    arrs = [np.asarray(a, dtype=float) for a in (xe, ye, te, vxr, vyr, wr, kt)]
+    shape = arrs[0].shape
+    if any(a.shape != shape or a.ndim != 1 for a in arrs):  # the simulators pass (N,) arrays: no copies then
+        arrs = np.broadcast_arrays(*arrs)
+        shape = arrs[0].shape
+        arrs = [a.ravel() for a in arrs]
+    xe, ye, te, vxr, vyr, wr, kt = arrs
+    c = np.cos(te)
+    sig = np.ones_like(te)
+    np.divide(np.sin(te), te, out=sig, where=te != 0)
+    ax, ay = vxr * c, vyr * c
+    wB = wr + kt * (vxr * ye - vyr * xe) * sig  # B = OA + AB of eq. (11), as point_B
+    A, lim = base.matrix, base.limits
+    a0, a1, a2 = A[:, 0, None], A[:, 1, None], A[:, 2, None]
+    P = a0 * ax + a1 * ay + a2 * wB  # (n, N): a_i . B, elementwise (no BLAS: the same bits for any N)
+    load_B = (np.abs(P) / lim[:, None]).max(axis=0)
     bx, by, bw = ax, ay, wB
     scaled = None
     if outside == "scale":
@@ -131,13 +149,20 @@ def _base_core(xe, ye, te, vxr, vyr, wr, base: OmniBase, kt, eta1, eta2, eta3, o
         if np.any(scaled):
             px, py, pw = pull_back(base, ax, ay, wr, wB, scale_to)
             bx, by, bw = (np.where(scaled, p, b) for p, b in ((px, ax), (py, ay), (pw, wB)))
-    sx = np.sign(xe)
-    step_x = eta1(np.abs(xe)) * sx * base._ray(bx, by, bw, 0, sx)  # BC = eta_1 BM
-    vx = bx + step_x
-    sy = np.sign(ye)
-    step_y = eta2(np.abs(ye)) * sy * base._ray(vx, by, bw, 1, sy)  # CD = eta_2 CN
-    vy = by + step_y
-    sw = np.sign(te)
-    step_w = eta3(np.abs(te)) * sw * base._ray(vx, vy, bw, 2, sw)  # DE = eta_3 DP
-    omega = bw + step_w
-    return vx, vy, omega, _safe_div(step_x, xe), _safe_div(step_y, ye), _safe_div(step_w, te), wB, load_B, scaled
+            P = a0 * bx + a1 * by + a2 * bw
+    point = [bx, by, bw]
+    cols = (a0, a1, a2)
+    gains = []
+    for axis, err, eta in ((0, xe, eta1), (1, ye, eta2), (2, te, eta3)):  # BC = eta_1 BM, CD = eta_2 CN, DE = eta_3 DP
+        idx, lim_k, sgn_k, inv_k = base._rays[axis]
+        s = np.sign(err)
+        t = (lim_k - s * sgn_k * P[idx]) * inv_k
+        step = eta(np.abs(err)) * s * np.maximum(t.min(axis=0), 0.0)
+        point[axis] = point[axis] + step
+        P = P + cols[axis] * step
+        g = np.zeros_like(step)
+        np.divide(step, err, out=g, where=err != 0)
+        gains.append(g)
+    out = (point[0], point[1], point[2], gains[0], gains[1], gains[2], wB, load_B)
+    out = tuple(a.reshape(shape) for a in out)
+    return out + (None if scaled is None else scaled.reshape(shape),)

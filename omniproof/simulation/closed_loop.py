@@ -33,7 +33,7 @@ from ..model.constraints import require_reference
 from ..model.controller import VARIANTS, _control_core
 from ..model.error_model import TrackingErrors, wrap_angle
 from ..model.error_model import tracking_errors_core as tracking_errors
-from ..model.eta import EtaFunction, get_eta
+from ..model.eta import EtaFunction, resolve_eta
 from ..model.gains import kt_closed_form
 from ..model.raycast import OUTSIDE, SCALE_TO, _base_core, check_target
 from ..model.references import Reference, SinusoidReference, _as_reference, per_robot
@@ -312,6 +312,8 @@ def _rhs_from_ref(pose, r, V, d, kt, eta1, eta2, eta3, variant, base=None, wrap=
 
 
 def _eta_name(eta) -> str:
+    if isinstance(eta, (list, tuple, np.ndarray)):
+        return "per-robot"
     return eta if isinstance(eta, str) else getattr(eta, "__name__", type(eta).__name__)
 
 
@@ -351,7 +353,7 @@ def simulate(
     kt : float or array of shape (N,)
         The constant gain k_t > 0.
     eta, eta1, eta2, eta3 : str or callable
-        Shaping functions (see :func:`omniproof.control`).
+        Shaping functions (see :func:`omniproof.control`); a sequence of N names gives one per robot.
     variant : {"derived", "printed"}
         The law as derived or eq. (15) exactly as printed (the paper's robot only).
     dt, T : float
@@ -405,9 +407,9 @@ def simulate(
     tol = check_positive("tol", tol)
     n_steps = _check_steps(T, dt)
     record_every = _check_record_every(record_every, n_steps)
-    e1 = get_eta(eta1 if eta1 is not None else eta, "eta1")
-    e2 = get_eta(eta2 if eta2 is not None else eta, "eta2")
-    e3 = get_eta(eta3 if eta3 is not None else eta, "eta3")
+    e1 = resolve_eta(eta1 if eta1 is not None else eta, "eta1", n)
+    e2 = resolve_eta(eta2 if eta2 is not None else eta, "eta2", n)
+    e3 = resolve_eta(eta3 if eta3 is not None else eta, "eta3", n)
     _require_reference(reference, V, d, eps, dt, n_steps, base)
 
     # Per-robot parameters as (N,) arrays; a shared reference broadcasts against them.
@@ -453,8 +455,8 @@ def simulate(
             wh = np.stack([vx - vy - dw, vx + vy + dw, vx + vy - dw, vx - vy + dw])
             load = (np.abs(vx) + np.abs(vy) + d * np.abs(w)) / V
         else:
-            wh = base.wheel_speeds(vx, vy, w)
-            load = base._load(vx, vy, w)
+            wh = base.matrix[:, 0, None] * vx + base.matrix[:, 1, None] * vy + base.matrix[:, 2, None] * w
+            load = (np.abs(wh) / base.limits[:, None]).max(axis=0)
         absw = np.abs(wh).max(axis=0)
         lyap = 0.5 * (err.x_e * err.x_e + err.y_e * err.y_e + err.theta_e * err.theta_e / kt)
         upd = load > max_load

@@ -50,6 +50,7 @@ from typing import Any
 
 import numpy as np
 
+from ..model.base import OmniBase
 from ..model.controller import VARIANTS
 from ..model.gains import kt_closed_form, kt_from_bound
 from ..model.references import SinusoidReference, random_reference
@@ -238,7 +239,8 @@ class Case:
 
     ``reference`` is a one-robot :class:`omniproof.model.references.SinusoidReference`; ``pose0`` the initial
     pose ``(x, y, theta)``; ``errors0`` the eq. (6) errors at t = 0 it gives; ``kt`` the gain used
-    (``kt_factor`` times the ``kt_rule`` value).
+    (``kt_factor`` times the ``kt_rule`` value).  ``base`` (None: the paper's robot with ``V``, ``d``) is a wheel
+    layout; then ``V`` and ``d`` are NaN and k_t uses the base's lever D (:meth:`OmniBase.kt_lever`).
     """
 
     index: int
@@ -261,6 +263,7 @@ class Case:
     dt: float
     horizon: float
     result: TrajectoryResult | None = None
+    base: OmniBase | None = None
 
     @property
     def etas(self) -> tuple[str, str, str]:
@@ -296,7 +299,7 @@ class Case:
             "dt": self.dt,
             "horizon": self.horizon,
             "result": None if self.result is None else self.result.to_dict(),
-        }
+        } | ({} if self.base is None else {"V": None, "d": None, "base": self.base.to_dict()})
 
     @classmethod
     def from_dict(cls, d: Any) -> Case:
@@ -308,6 +311,7 @@ class Case:
         if missing:
             raise ValueError(f"replay case is missing the key(s) {', '.join(missing)} (needs {', '.join(keys)})")
         variant = check_choice("variant", d["variant"], VARIANTS)
+        base = None if d.get("base") is None else OmniBase.from_dict(d["base"])
         for k in ("eta1", "eta2", "eta3"):
             check_choice(k, d[k], ("tanh", "rational", "exp"))
         try:
@@ -326,15 +330,15 @@ class Case:
         dt, horizon = _check_dt_horizon(d["dt"], d["horizon"])
         errors0 = d.get("errors0")
         if errors0 is None:
-            e = initial_errors(ref, pose0)
+            e = initial_errors(ref, pose0)  # eq. (6) at t = 0
             errors0 = (float(e.x_e[0]), float(e.y_e[0]), float(e.theta_e[0]))
         res = d.get("result")
         return cls(
             index=int(d.get("index", 0)),
             seed=int(d.get("seed", 0)),
             variant=variant,
-            V=check_positive("V", d["V"]),
-            d=check_positive("d", d["d"]),
+            V=check_positive("V", d["V"]) if base is None else math.nan,
+            d=check_positive("d", d["d"]) if base is None else math.nan,
             eps=float(d.get("eps", float("nan"))),
             alpha=float(d.get("alpha", float("nan"))),
             mu=float(d.get("mu", float("nan"))),
@@ -350,6 +354,7 @@ class Case:
             dt=dt,
             horizon=horizon,
             result=None if res is None else TrajectoryResult.from_dict(res),
+            base=base,
         )
 
 
@@ -367,8 +372,13 @@ def draw_case(
     kt_factor: float = 1.0,
     dt: float = DT,
     horizon: float = 60.0,
+    base: OmniBase | None = None,
 ) -> Case:
     """Draw trajectory ``index`` of the campaign seeded ``seed`` (ranges: :data:`RANGES`).
+
+    With ``base`` (a wheel layout) V and d are not drawn: the reference's all-time bound of
+    ``base.reference_load`` is ``fill (1 - eps)`` (:func:`omniproof.model.references.random_reference`) and k_t
+    uses the base's lever ``D`` in place of d; the other draws are those below.
 
     The draws come from ``default_rng(SeedSequence(seed, spawn_key=(index,)))``, the ``index``-th child of
     ``SeedSequence(seed).spawn``: a trajectory does not depend on the campaign size or on chunking.
@@ -388,14 +398,21 @@ def draw_case(
     def logu(lo: float, hi: float) -> float:
         return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
 
-    V = float(rng.uniform(*RANGES["V"][:2]))
-    d = float(rng.uniform(*RANGES["d"][:2]))
+    if base is None:
+        V = float(rng.uniform(*RANGES["V"][:2]))
+        d = float(rng.uniform(*RANGES["d"][:2]))
+        on = {"V": V, "d": d}
+    else:
+        if variant != "derived":
+            raise ValueError(f"variant must be 'derived' with a base; got {variant!r}")
+        V = d = math.nan
+        on = {"base": base}
     eps = logu(*RANGES["eps"][:2])
     alpha = logu(*RANGES["alpha"][:2])
     mu = float(rng.uniform(*RANGES["mu"][:2]))
     lo_f, hi_f = RANGES["fill"][:2]
     lo_w, hi_w = RANGES["frequency"][:2]
-    ref = random_reference(rng, 1, V=V, d=d, eps=eps, n_terms=3, freq_range=(lo_w, hi_w), fill=(lo_f, hi_f))
+    ref = random_reference(rng, 1, eps=eps, n_terms=3, freq_range=(lo_w, hi_w), fill=(lo_f, hi_f), **on)
     r = logu(*RANGES["position_error"][:2])
     phi = float(rng.uniform(0.0, 2.0 * math.pi))
     xe, ye = r * math.cos(phi), r * math.sin(phi)
@@ -409,11 +426,13 @@ def draw_case(
     pose0 = (float(s0.x_r[0]) - (c * xe - s * ye), float(s0.y_r[0]) - (s * xe + c * ye), th)
     e = initial_errors(ref, pose0)
     errors0 = (float(e.x_e[0]), float(e.y_e[0]), float(e.theta_e[0]))
-    kt = kt_factor * _kt(kt_rule, errors0, d, eps, alpha, mu)
+    lever = d if base is None else float(base.kt_lever())
+    kt = kt_factor * _kt(kt_rule, errors0, lever, eps, alpha, mu)
     e1, e2, e3 = ETA_COMBOS[index % len(ETA_COMBOS)]
     return Case(
-        index, seed, variant, V, d, eps, alpha, mu, e1, e2, e3, kt_rule, kt_factor, kt, pose0, errors0, ref, dt, horizon
-    )
+        index, seed, variant, V, d, eps, alpha, mu, e1, e2, e3, kt_rule, kt_factor, kt, pose0, errors0, ref, dt,
+        horizon, base=base,
+    )  # fmt: skip
 
 
 # ---------------------------------------------------------------------------------------- simulation
@@ -423,23 +442,26 @@ def _simulate_batch(cases: Sequence[Case], record_every: int | None = None) -> t
     """One :func:`simulate` call for cases sharing (etas, variant, dt, horizon)."""
     c0 = cases[0]
     for c in cases:
-        if (c.etas, c.variant, c.dt, c.horizon) != (c0.etas, c0.variant, c0.dt, c0.horizon):
-            raise ValueError("a batch must share eta1, eta2, eta3, variant, dt and horizon")
+        if _group(c) != _group(c0):
+            raise ValueError("a batch must share eta1, eta2, eta3 (but on a base), variant, dt, horizon and base")
+    if c0.base is None:
+        etas = {"eta1": c0.eta1, "eta2": c0.eta2, "eta3": c0.eta3}
+    else:  # one eta per robot: every eta combination of a base campaign in one simulator call
+        etas = {f"eta{i + 1}": [c.etas[i] for c in cases] for i in range(3)}
     ref = SinusoidReference(
         np.concatenate([c.reference.amplitude for c in cases], axis=1),
         np.concatenate([c.reference.frequency for c in cases], axis=1),
         np.concatenate([c.reference.phase for c in cases], axis=1),
         np.concatenate([c.reference.offset for c in cases], axis=1),
     )
+    on = {"V": np.array([c.V for c in cases]), "d": np.array([c.d for c in cases])} if c0.base is None else {}
     sim = simulate(
         ref,
         np.array([c.pose0 for c in cases], dtype=float),
-        V=np.array([c.V for c in cases]),
-        d=np.array([c.d for c in cases]),
+        **on,
+        base=c0.base,
         kt=np.array([c.kt for c in cases]),
-        eta1=c0.eta1,
-        eta2=c0.eta2,
-        eta3=c0.eta3,
+        **etas,
         variant=c0.variant,
         dt=c0.dt,
         T=c0.horizon,
@@ -470,11 +492,16 @@ def _simulate_batch(cases: Sequence[Case], record_every: int | None = None) -> t
     return sim, out
 
 
+def _group(c: Case) -> tuple:
+    """Cases with the same key share one simulator call (on a base, different etas do too)."""
+    return (c.etas if c.base is None else None, c.variant, c.dt, c.horizon, c.base)
+
+
 def _run_cases(cases: Sequence[Case], desc: str) -> list[Case]:
     """Simulate cases grouped by eta combination in batches; return them with results, in input order."""
     groups: dict[tuple, list[int]] = {}
     for pos, c in enumerate(cases):
-        groups.setdefault((c.etas, c.variant, c.dt, c.horizon), []).append(pos)
+        groups.setdefault(_group(c), []).append(pos)
     batches = [idx[i : i + _BATCH] for idx in groups.values() for i in range(0, len(idx), _BATCH)]
     done: list[Case | None] = [None] * len(cases)
     for batch in progress(batches, total=len(batches), desc=desc):
@@ -522,6 +549,8 @@ class Campaign:
         The trajectories of this chunk in index order, each with its ``result``.
     seconds : float
         Wall time (not part of the JSON, which stays byte-identical for a seed).
+    base : OmniBase or None
+        The wheel layout of every trajectory (None: the paper's robot, V and d drawn per trajectory).
     """
 
     samples: int
@@ -535,6 +564,7 @@ class Campaign:
     chunks: int
     cases: tuple[Case, ...]
     seconds: float = field(default=0.0, compare=False)
+    base: OmniBase | None = None
 
     def array(self, name: str) -> np.ndarray:
         """Per-trajectory values of a :class:`TrajectoryResult` field or property (``nan`` for None)."""
@@ -596,7 +626,7 @@ class Campaign:
             "max_time_to_tol": None if np.all(np.isnan(ttol)) else float(np.nanmax(ttol)),
             "worst": worst["load"],
             "worst_cases": worst,
-        }
+        } | ({} if self.base is None else {"base": self.base.to_dict()})
 
     def to_json(self) -> str:
         """:meth:`to_dict` as JSON text (deterministic for a seed)."""
@@ -606,8 +636,9 @@ class Campaign:
         """Human-readable summary, rounded."""
         d = self.to_dict()
         part = f" (chunk {self.chunk} of {self.chunks}: {len(self.cases)} trajectories)" if self.chunks > 1 else ""
+        on = "" if self.base is None else f" on the {self.base.name} base"
         return [
-            f"Monte Carlo, variant {self.variant}: {self.samples} trajectories{part}, seed {self.seed}, "
+            f"Monte Carlo{on}, variant {self.variant}: {self.samples} trajectories{part}, seed {self.seed}, "
             f"horizon {self.horizon:g} s, dt {self.dt:g} s, k_t = {self.kt_factor:g} x {self.kt_rule}",
             f"(a) wheel limit |v_iw| <= V (load <= 1 + {LOAD_TOL:g}): {d['violations']} violations; "
             f"max load {d['max_load']:.6f}",
@@ -630,12 +661,14 @@ def run_chunk(
     dt: float = DT,
     kt_rule: str = "closed-form",
     kt_factor: float = 1.0,
+    base: OmniBase | None = None,
 ) -> Campaign:
     """Run chunk ``chunk`` (0-based) of ``n_chunks`` of the campaign: trajectories
     ``chunk * samples // n_chunks`` to ``(chunk + 1) * samples // n_chunks - 1``.
 
     Defaults: :func:`default_samples`, :func:`default_horizon` (fast mode aware).  Chunks run in any
-    process and :func:`merge` to the unchunked campaign exactly.
+    process and :func:`merge` to the unchunked campaign exactly.  ``base``: every trajectory on that wheel
+    layout (:func:`draw_case`).
     """
     samples = default_samples() if samples is None else _check_int("samples", samples, 1)
     horizon = default_horizon() if horizon is None else horizon
@@ -650,14 +683,19 @@ def run_chunk(
     variant = check_choice("variant", variant, VARIANTS)
     kt_rule = check_choice("kt_rule", kt_rule, KT_RULES)
     kt_factor = check_positive("kt_factor", kt_factor)
+    if base is not None and not isinstance(base, OmniBase):
+        raise ValueError(f"base must be an OmniBase or None; got {base!r}")
     t0 = time.perf_counter()
     lo, hi = chunk * samples // n_chunks, (chunk + 1) * samples // n_chunks
     kw = dict(variant=variant, kt_rule=kt_rule, kt_factor=kt_factor, dt=dt, horizon=horizon)
+    if base is not None:
+        kw["base"] = base
     cases = [draw_case(seed, i, **kw) for i in range(lo, hi)]
-    done = _run_cases(cases, desc=f"montecarlo {variant}")
+    done = _run_cases(cases, desc=f"montecarlo {variant}" + ("" if base is None else f" {base.name}"))
     return Campaign(
-        samples, seed, variant, kt_rule, kt_factor, horizon, dt, chunk, n_chunks, tuple(done), time.perf_counter() - t0
-    )
+        samples, seed, variant, kt_rule, kt_factor, horizon, dt, chunk, n_chunks, tuple(done), time.perf_counter() - t0,
+        base=base,
+    )  # fmt: skip
 
 
 def run_campaign(
@@ -669,11 +707,13 @@ def run_campaign(
     dt: float = DT,
     kt_rule: str = "closed-form",
     kt_factor: float = 1.0,
+    base: OmniBase | None = None,
 ) -> Campaign:
     """The whole campaign (chunk 0 of 1); see :func:`run_chunk`."""
     return run_chunk(
-        seed, 0, 1, samples=samples, variant=variant, horizon=horizon, dt=dt, kt_rule=kt_rule, kt_factor=kt_factor
-    )
+        seed, 0, 1, samples=samples, variant=variant, horizon=horizon, dt=dt, kt_rule=kt_rule, kt_factor=kt_factor,
+        base=base,
+    )  # fmt: skip
 
 
 def merge(parts: Iterable[Campaign]) -> Campaign:
@@ -682,9 +722,9 @@ def merge(parts: Iterable[Campaign]) -> Campaign:
     if not parts:
         raise ValueError("parts must contain at least one chunk")
     p0 = parts[0]
-    key = (p0.samples, p0.seed, p0.variant, p0.kt_rule, p0.kt_factor, p0.horizon, p0.dt, p0.chunks)
+    key = (p0.samples, p0.seed, p0.variant, p0.kt_rule, p0.kt_factor, p0.horizon, p0.dt, p0.chunks, p0.base)
     for p in parts:
-        if (p.samples, p.seed, p.variant, p.kt_rule, p.kt_factor, p.horizon, p.dt, p.chunks) != key:
+        if (p.samples, p.seed, p.variant, p.kt_rule, p.kt_factor, p.horizon, p.dt, p.chunks, p.base) != key:
             raise ValueError(
                 "parts must come from one campaign (same samples, seed, variant, k_t, horizon, dt, chunks)"
             )

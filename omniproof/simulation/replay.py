@@ -16,7 +16,9 @@ from typing import Any
 
 import numpy as np
 
-from ..model.controller import control
+from ..model.controller import ControlResult, _control_core, control
+from ..model.eta import get_eta
+from ..model.raycast import _base_core
 from ..util.validate import check_choice
 from .montecarlo import (
     Case,
@@ -69,6 +71,8 @@ class Witness:
     ----------
     kind : str
         ``"load"`` (largest input load), ``"lyapunov"`` (largest Vdot) or ``"gain"`` (smallest gain).
+        (Where B of eq. (11) lies outside P, a k_t probe case, :func:`omniproof.control` refuses the state and
+        the law is evaluated with B as it is, as the simulator applied it.)
     t : float
         Step time of the state.
     x_e, y_e, theta_e, v_xr, v_yr, omega_r : float
@@ -117,6 +121,17 @@ def _vdot(xe, ye, te, vxr, vyr, wr, vx, vy, w, kt):
     return xe * xd + ye * yd + te * td / kt
 
 
+def _raw_law(c: Case, p: list[float]) -> ControlResult:
+    """The law at one state with B as it is (``outside="record"``), as the simulator applies it."""
+    e = [get_eta(n) for n in c.etas]
+    args = [np.asarray(v, dtype=float) for v in p]
+    if c.base is None:
+        out = _control_core(*args, c.V, c.d, c.kt, *e, c.variant)
+    else:
+        out = _base_core(*args, c.base, c.kt, *e, "record")[:8]
+    return ControlResult(*(np.asarray(a, dtype=float) for a in out))
+
+
 def witness(case: str | dict[str, Any] | Case, kind: str = "load") -> Witness:
     """Replay ``case`` recording every step and return the state where ``kind`` is worst.
 
@@ -125,8 +140,9 @@ def witness(case: str | dict[str, Any] | Case, kind: str = "load") -> Witness:
     """
     kind = check_choice("kind", kind, ("load", "lyapunov", "gain"))
     c = load_case(case)
-    if kind == "load" and c.result is not None and c.result.max_load_time > 0:
-        c = replace(c, horizon=c.result.max_load_time)  # the worst load is at that step: stop there
+    if kind == "load" and c.result is not None:
+        # the worst load is at that step: stop there (one step when it is at t = 0)
+        c = replace(c, horizon=max(c.result.max_load_time, c.dt))
     c = replace(c, result=None)
     sim, _ = _simulate_batch([c], record_every=1)
     xe, ye, te = sim.x_e[:, 0], sim.y_e[:, 0], sim.theta_e[:, 0]
@@ -139,9 +155,13 @@ def witness(case: str | dict[str, Any] | Case, kind: str = "load") -> Witness:
     else:
         k = int(np.argmin(np.minimum(np.minimum(sim.kx[:, 0], sim.ky[:, 0]), sim.k_theta[:, 0])))
     p = [float(a[k]) for a in (xe, ye, te, vxr, vyr, wr)]
-    u = control(*p, V=c.V, d=c.d, kt=c.kt, eta1=c.eta1, eta2=c.eta2, eta3=c.eta3, variant=c.variant)
+    on = {"V": c.V, "d": c.d} if c.base is None else {"base": c.base}
+    if float(sim.load_B[k, 0]) < 1.0:
+        u = control(*p, **on, kt=c.kt, eta1=c.eta1, eta2=c.eta2, eta3=c.eta3, variant=c.variant)
+    else:  # B outside P (a k_t probe case): control() refuses it; the simulator's raw law ("record") is the input
+        u = _raw_law(c, p)
     vx, vy, w = float(u.vx), float(u.vy), float(u.omega)
-    load = (abs(vx) + abs(vy) + c.d * abs(w)) / c.V
+    load = (abs(vx) + abs(vy) + c.d * abs(w)) / c.V if c.base is None else float(c.base.load(vx, vy, w))
     vdot = float(_vdot(*p, vx, vy, w, c.kt))
     kx, ky, kth = float(u.kx), float(u.ky), float(u.k_theta)
     value = {"load": load, "lyapunov": vdot, "gain": min(kx, ky, kth)}[kind]
