@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import functools
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -33,13 +34,34 @@ from ..proofs.base_chain import base_chain, invariance, reference_condition, rep
 from ..proofs.base_law import gain_witness, law_lemmas, replay_gain_witness
 from ..proofs.chain import sinc_bound_check
 from ..proofs.smt import ProofResult, chain_status, obligations_markdown
-from ..simulation.montecarlo import CONV_TOL, ETA_COMBOS, LOAD_TOL, LYAP_TOL, RANGES, Campaign, run_campaign
+from ..simulation.montecarlo import (
+    CONV_TOL,
+    ETA_COMBOS,
+    LAYOUT_HORIZON,
+    LAYOUT_SAMPLES,
+    LOAD_TOL,
+    LYAP_TOL,
+    RANGES,
+    Campaign,
+    run_campaign,
+)
 from ..simulation.replay import replay, witness
 from ..symbolic.polytope import polytope_check
 from ..util import config
-from . import Outcome, claim, decide
+from ..util.markdown import Tabular, md_table
+from . import Outcome, claim, decide, run_claim
 
-__all__ = ["LAYOUTS", "SEED", "campaign", "layout_samples", "layout_horizon"]
+__all__ = [
+    "LAYOUTS",
+    "SEED",
+    "campaign",
+    "campaigns",
+    "layout_samples",
+    "layout_horizon",
+    "layout_ids",
+    "LayoutFindings",
+    "layout_findings",
+]
 
 #: The layouts of the claims, in order.
 LAYOUTS: tuple[str, ...] = ("mecanum", "kiwi", "x-drive", "irregular")
@@ -55,13 +77,13 @@ _DESCRIPTION = {
 
 
 def layout_samples() -> int:
-    """Trajectories per layout campaign: 10,000 (fast mode: 12, two per eta combination)."""
-    return config.pick(10_000, 12)
+    """Trajectories per layout campaign: 10,000 (fast mode: 12, two per eta combination; :data:`LAYOUT_SAMPLES`)."""
+    return LAYOUT_SAMPLES.value()
 
 
 def layout_horizon() -> float:
     """Horizon of the layout campaigns: 60 s (fast mode 30 s; its 12 trajectories converge by 24.1 s)."""
-    return config.pick(60.0, 30.0)
+    return LAYOUT_HORIZON.value()
 
 
 @functools.cache
@@ -72,6 +94,18 @@ def _campaign(name: str, fast: bool) -> Campaign:
 def campaign(name: str) -> Campaign:
     """The claims' Monte Carlo campaign on preset ``name`` at the current sizes (cached per process)."""
     return _campaign(name, config.fast_mode())
+
+
+def campaigns() -> tuple[Campaign, ...]:
+    """The campaigns of every layout, in :data:`LAYOUTS` order."""
+    return tuple(campaign(n) for n in LAYOUTS)
+
+
+def layout_ids(kind: str) -> tuple[str, ...]:
+    """The ids ``layout-<name>-<kind>`` of every layout (``kind`` as in the module docstring)."""
+    if kind not in _CHECKS:
+        raise ValueError(f"kind must be one of {', '.join(_CHECKS)}; got {kind!r}")
+    return tuple(f"layout-{n}-{kind}" for n in LAYOUTS)
 
 
 def _base_text(name: str) -> str:
@@ -103,7 +137,7 @@ def _polytope(name: str) -> Outcome:
         f"{p.vertices_on_boundary}; scipy hull agrees: {p.hull_agrees} (max plane error {p.max_hull_error:.1e})"
     )
     details = (
-        p.table()
+        p.markdown()
         + f"\n\nRedundant wheel half-spaces: {', '.join(p.redundant) or 'none'}. Euler V - E + F = 2: {p.euler}. "
         "Vertices: every triple of wheel planes solved exactly (sympy), kept when inside P; facets: the half-spaces "
         "whose plane holds an affinely 2-dimensional set of vertices. Cross-check: scipy.spatial.ConvexHull of the "
@@ -472,3 +506,53 @@ def _register(name: str, kind: str) -> None:
 for _name in LAYOUTS:
     for _kind in _CHECKS:
         _register(_name, _kind)
+
+
+_FINDINGS = (
+    "layout", "P", "(5) enough for (12)", "D", "k_t (Sec. 4 errors)", "law in P", "gains > 0", "inductive step",
+    "MC violations", "MC max load", "MC V increases", "MC converged",
+)  # fmt: skip
+
+
+@dataclass(frozen=True, repr=False)
+class LayoutFindings(Tabular):
+    """What carries over to each layout: one row per preset, from the verdicts and data of its claims (rounded; no
+    timings), with the Monte Carlo sizes under the table."""
+
+    rows: tuple[tuple[str, ...], ...]
+    note: str
+
+    def table(self) -> str:
+        """Plain text."""
+        return "\n".join("  ".join(r) for r in ((_FINDINGS,) + self.rows)) + "\n" + self.note
+
+    def markdown(self) -> str:
+        """Markdown table and the size note."""
+        return md_table(_FINDINGS, self.rows) + f"\n\n{self.note}"
+
+
+def layout_findings() -> LayoutFindings:
+    """Run every layout claim (the proofs and campaigns are cached) and tabulate what they found."""
+    rows = []
+    for n in LAYOUTS:
+        r = {k: run_claim(f"layout-{n}-{k}") for k in _CHECKS}
+        poly, kt, mc = r["polytope"].data, r["kt-bound"].data, r["mc-inputs-inside"].data
+        ref = r["reference-condition"]
+        enough = {"verified": "yes", "corrected": "no: corrected"}.get(ref.verdict, ref.verdict)
+        rows.append(
+            (
+                n,
+                f"{len(poly['vertices'])} vertices, {len(poly['facets'])} facets ({poly['shape']})",
+                enough,
+                f"{kt['D']} = {kt['D_float']:.4f}",
+                f"{kt['kt_closed_form_sec4_errors']:.4e}",
+                r["law-inside"].verdict,
+                r["gains-positive"].verdict,
+                r["invariance"].verdict,
+                f"{mc['violations']} of {mc['samples']:,}",
+                f"{mc['max_load']:.6f}",
+                str(r["mc-lyapunov"].data["lyapunov_increases"]),
+                f"{r['mc-converge'].data['converged']} of {mc['samples']:,}",
+            )
+        )
+    return LayoutFindings(tuple(rows), campaign(LAYOUTS[0]).size_note())

@@ -114,7 +114,11 @@ class CampaignTable(Tabular):
 
     def cells(self) -> list[list[str]]:
         """The formatted cells, one list per campaign, in the column order of the table."""
-        return [[fmt.format(r[key]) for _, key, fmt in _COLUMNS] for r in self.rows]
+        cells = [[fmt.format(r[key]) for _, key, fmt in _COLUMNS] for r in self.rows]
+        for c, r in zip(cells, self.rows, strict=True):
+            if r.get("base") is not None:  # a campaign on a wheel layout (issue 8)
+                c[0] = f"{c[0]} on {r['base']['name']}"
+        return cells
 
     def table(self) -> str:
         """Plain text, right-aligned columns, then the size note."""

@@ -70,6 +70,8 @@ __all__ = [
     "DT",
     "PROBE_FACTORS",
     "SAMPLES",
+    "LAYOUT_SAMPLES",
+    "LAYOUT_HORIZON",
     "HORIZON",
     "Case",
     "TrajectoryResult",
@@ -123,6 +125,9 @@ _BATCH = 1024
 #: Campaign size and horizon in full and fast mode (:func:`default_samples`, :func:`default_horizon`).
 SAMPLES = config.Size("{:,} trajectories", 10_000, 300)
 HORIZON = config.Size("horizon {:g} s", 60.0, 30.0)
+#: The same for a campaign on a wheel layout (``base=``; claims ``layout-<name>-mc-*``): fast mode runs one batch.
+LAYOUT_SAMPLES = config.Size("{:,} trajectories", 10_000, 12)
+LAYOUT_HORIZON = config.Size("horizon {:g} s", 60.0, 30.0)
 
 
 def default_samples() -> int:
@@ -641,6 +646,8 @@ class Campaign:
 
     def size_note(self) -> str:
         """The campaign's size and horizon next to the full-mode ones (:func:`omniproof.util.config.size_note`)."""
+        if self.base is not None:
+            return config.size_note((LAYOUT_SAMPLES, self.samples), (LAYOUT_HORIZON, self.horizon))
         return config.size_note((SAMPLES, self.samples), (HORIZON, self.horizon))
 
     def summary_lines(self) -> list[str]:

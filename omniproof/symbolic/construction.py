@@ -629,19 +629,24 @@ def construction_points(
     vyr: float,
     wr: float,
     *,
-    V: float,
-    d: float,
+    V: float | None = None,
+    d: float | None = None,
     kt: float,
     eta: str = "tanh",
+    base=None,
 ) -> ConstructionPoints:
     """Numeric points of the construction (eq. 11 and 15, derived) for one state.
 
     ``A = OA``, ``B = A + AB``, ``M, N, P`` the boundary points, ``C = B + eta_1 BM``, ``D = C + eta_2 CN``,
-    ``E = D + eta_3 DP``; inputs validated as in :func:`omniproof.control`.
+    ``E = D + eta_3 DP``; inputs validated as in :func:`omniproof.control`.  With ``base`` (an
+    :class:`~omniproof.model.base.OmniBase`, instead of V and d) the points are those of the construction on its
+    polytope P: M, N, P by ray casting (:meth:`OmniBase.ray_length`), loads by :meth:`OmniBase.load`.
     """
     from ..model.constraints import octahedron_load
     from ..model.controller import control
 
+    if base is not None:
+        return _base_points(xe, ye, theta_e, vxr, vyr, wr, base=base, kt=kt, eta=eta, V=V, d=d)
     r = control(xe, ye, theta_e, vxr, vyr, wr, V=V, d=d, kt=kt, eta=eta)
     c = np.cos(float(theta_e))
     ax, ay, wB = vxr * c, vyr * c, float(r.omega_B)
@@ -659,4 +664,31 @@ def construction_points(
     }
     arr = {k: np.array(v, dtype=float) for k, v in pts.items()}
     loads = {k: float(octahedron_load(p[0], p[1], p[2], V=V, d=d)) for k, p in arr.items()}
+    return ConstructionPoints(**arr, loads=loads)
+
+
+def _base_points(xe, ye, theta_e, vxr, vyr, wr, *, base, kt, eta, V, d) -> ConstructionPoints:
+    from ..model.controller import control
+
+    r = control(xe, ye, theta_e, vxr, vyr, wr, base=base, kt=kt, eta=eta, V=V, d=d)
+    c = np.cos(float(theta_e))
+    ax, ay, wB = vxr * c, vyr * c, float(r.omega_B)
+    vx, vy, om = float(r.vx), float(r.vy), float(r.omega)
+    sx, sy, sw = float(np.sign(xe)), float(np.sign(ye)), float(np.sign(theta_e))
+    tx = float(base.ray_length(ax, ay, wB, 0, sx))
+    ty = float(base.ray_length(vx, ay, wB, 1, sy))
+    tw = float(base.ray_length(vx, vy, wB, 2, sw))
+    pts = {
+        "O": (0.0, 0.0, 0.0),
+        "A": (ax, ay, wr),
+        "B": (ax, ay, wB),
+        "M": (ax + sx * tx, ay, wB),
+        "C": (vx, ay, wB),
+        "N": (vx, ay + sy * ty, wB),
+        "D": (vx, vy, wB),
+        "P": (vx, vy, wB + sw * tw),
+        "E": (vx, vy, om),
+    }
+    arr = {k: np.array(v, dtype=float) for k, v in pts.items()}
+    loads = {k: float(base.load(*p)) for k, p in arr.items()}
     return ConstructionPoints(**arr, loads=loads)

@@ -18,8 +18,9 @@ import numpy as np
 import sympy as sp
 
 from ..model.base import OmniBase
+from ..util.markdown import Tabular, md_table
 
-__all__ = ["PolytopeCheck", "polytope_check", "shape_name"]
+__all__ = ["PolytopeCheck", "polytope_check", "shape_name", "LayoutTable", "layout_table"]
 
 
 def shape_name(n_vertices: int, n_facets: int) -> str:
@@ -27,8 +28,8 @@ def shape_name(n_vertices: int, n_facets: int) -> str:
     return {(6, 8): "octahedron", (8, 6): "parallelepiped"}.get((n_vertices, n_facets), "polytope")
 
 
-@dataclass(frozen=True)
-class PolytopeCheck:
+@dataclass(frozen=True, repr=False)
+class PolytopeCheck(Tabular):
     """Exact facets and vertices of P and the checks of :func:`polytope_check`.
 
     Attributes
@@ -68,15 +69,23 @@ class PolytopeCheck:
     max_hull_error: float
     holds: bool
 
-    def table(self) -> str:
-        """Markdown: the facets and vertices."""
-        lines = [f"**{self.name}**: {len(self.vertices)} vertices, {len(self.facets)} facets ({self.shape})", ""]
-        lines += ["| facet n . (v_x, v_y, omega) <= 1 |", "|---|"] + [f"| {f} |" for f in self.facets]
-        lines += ["", "| vertex (v_x, v_y, omega) |", "|---|"] + [f"| {v} |" for v in self.vertices]
-        return "\n".join(lines)
+    def _head(self) -> str:
+        checks = (
+            f"every vertex at load 1 (exact): {self.vertices_on_boundary}; facets planar: {self.facets_planar}; "
+            f"Euler: {self.euler}; scipy hull agrees: {self.hull_agrees}"
+        )
+        return f"{self.name}: {len(self.vertices)} vertices, {len(self.facets)} facets ({self.shape}); {checks}"
 
-    def _repr_markdown_(self) -> str:
-        return self.table()
+    def table(self) -> str:
+        """Plain text: the checks, the facets ``n . u <= 1`` and the vertices, exact."""
+        lines = [self._head(), "facets n . (v_x, v_y, omega) <= 1:"] + [f"  {f}" for f in self.facets]
+        return "\n".join(lines + ["vertices (v_x, v_y, omega):"] + [f"  {v}" for v in self.vertices])
+
+    def markdown(self) -> str:
+        """Markdown: the checks, a table of the facets and one of the vertices."""
+        facets = md_table(["facet n . (v_x, v_y, omega) <= 1"], [[f] for f in self.facets])
+        verts = md_table(["vertex (v_x, v_y, omega)"], [[v] for v in self.vertices])
+        return f"{self._head()}\n\n{facets}\n\n{verts}"
 
 
 def _canon(x) -> sp.Expr:
@@ -133,3 +142,39 @@ def polytope_check(base: OmniBase) -> PolytopeCheck:
         max_hull_error=err,
         holds=bool(on_boundary and planar and euler and same),
     )
+
+
+_LAYOUT_COLUMNS = ("layout", "wheels", "limits V_i", "vertices", "facets", "shape", "omega-symmetric", "D")
+
+
+@dataclass(frozen=True, repr=False)
+class LayoutTable(Tabular):
+    """One row per base: wheels, limits, P's vertices and facets, its shape, whether P is symmetric under
+    ``omega -> -omega`` (then eq. (5) gives (12)), and the lever D of the k_t bound (eq. 13 on P)."""
+
+    rows: tuple[tuple[str, ...], ...]
+
+    def table(self) -> str:
+        """Plain text, one line per base."""
+        return "\n".join("  ".join(r) for r in ((_LAYOUT_COLUMNS,) + self.rows))
+
+    def markdown(self) -> str:
+        """Markdown table."""
+        return md_table(_LAYOUT_COLUMNS, self.rows)
+
+
+def layout_table(bases) -> LayoutTable:
+    """:class:`LayoutTable` of ``bases`` (an iterable of :class:`OmniBase`)."""
+    bases = list(bases)
+    if not bases or not all(isinstance(b, OmniBase) for b in bases):
+        raise ValueError(f"bases must be a non-empty iterable of OmniBase; got {bases!r}")
+    rows = []
+    for b in bases:
+        p = polytope_check(b)
+        lims = ", ".join(str(v) for v in b.exact_limits)
+        D = b.kt_lever()
+        rows.append(
+            (b.name, str(b.n_wheels), lims, str(len(p.vertices)), str(len(p.facets)), p.shape,
+             "yes" if b.omega_symmetric else "no", f"{D} = {float(D):.4f}")
+        )  # fmt: skip
+    return LayoutTable(tuple(rows))

@@ -1,13 +1,15 @@
 """The construction of Sec. 3.2 in (v_x, v_y, omega) space (as in the paper's Fig. 2): the vectors
-OA, AB, BC, CD, DE of eq. (11) and the boundary points M, N, P, drawn inside the octahedron of eq. (3).
+OA, AB, BC, CD, DE of eq. (11) and the boundary points M, N, P, drawn inside the octahedron of eq. (3), or inside
+the polytope P of any base (``base=``, :mod:`omniproof.model.raycast`).
 """
 
 from __future__ import annotations
 
 from ...symbolic.construction import ConstructionPoints, construction_points
 from .octahedron import plot_octahedron
+from .polytope import plot_polytope
 
-__all__ = ["FIGSIZE", "DEFAULT_STATE", "plot_construction"]
+__all__ = ["FIGSIZE", "DEFAULT_STATE", "BASE_STATE", "plot_construction"]
 
 #: Figure size of :func:`plot_construction` when it creates the figure.
 FIGSIZE = (7.0, 6.0)
@@ -26,6 +28,18 @@ DEFAULT_STATE = {
     "eta": "tanh",
 }
 
+#: The same on a base (no V, d): a state of the three-wheel (kiwi) preset, R = 0.2, V = 1, where every vector shows.
+BASE_STATE = {
+    "xe": 0.4,
+    "ye": -0.5,
+    "theta_e": 0.8,
+    "vxr": 0.25,
+    "vyr": 0.15,
+    "wr": 2.0,
+    "kt": 8.0,
+    "eta": "tanh",
+}
+
 _VECTORS = (
     ("O", "A", "OA", "tab:gray"),
     ("A", "B", "AB", "tab:purple"),
@@ -35,7 +49,7 @@ _VECTORS = (
 )
 
 
-def plot_construction(ax=None, *, state: dict | None = None, title: str | None = "Construction of Sec. 3.2"):
+def plot_construction(ax=None, *, state: dict | None = None, title: str | None = "Construction of Sec. 3.2", base=None):
     """Draw OA, AB, BC, CD, DE (arrows), the lines to M, N, P (dashed) and mark O, A, B, C, D, E, M, N, P.
 
     Parameters
@@ -43,8 +57,11 @@ def plot_construction(ax=None, *, state: dict | None = None, title: str | None =
     ax : mpl_toolkits.mplot3d.Axes3D, optional
         A 3-D Axes; a new figure of size :data:`FIGSIZE` is created when omitted.
     state : dict, optional
-        Keys of :data:`DEFAULT_STATE` (errors, reference, V, d, kt, eta); defaults to it.
+        Keys of :data:`DEFAULT_STATE` (errors, reference, V, d, kt, eta); defaults to it.  With ``base``: keys of
+        :data:`BASE_STATE` (no V, d), default :data:`BASE_STATE`.
     title : str or None
+    base : OmniBase, optional
+        Draw the construction on this base's polytope P (ray casting) instead of the octahedron.
 
     Returns
     -------
@@ -52,28 +69,24 @@ def plot_construction(ax=None, *, state: dict | None = None, title: str | None =
     """
     import matplotlib.pyplot as plt
 
-    st = dict(DEFAULT_STATE)
+    default = DEFAULT_STATE if base is None else BASE_STATE
+    st = dict(default)
     if state:
-        unknown = set(state) - set(DEFAULT_STATE)
+        unknown = set(state) - set(default)
         if unknown:
-            raise ValueError(f"state has unknown keys {sorted(unknown)}; allowed: {sorted(DEFAULT_STATE)}")
+            raise ValueError(f"state has unknown keys {sorted(unknown)}; allowed: {sorted(default)}")
         st.update(state)
+    on = {"V": st["V"], "d": st["d"]} if base is None else {"base": base}
     pts: ConstructionPoints = construction_points(
-        st["xe"],
-        st["ye"],
-        st["theta_e"],
-        st["vxr"],
-        st["vyr"],
-        st["wr"],
-        V=st["V"],
-        d=st["d"],
-        kt=st["kt"],
-        eta=st["eta"],
+        st["xe"], st["ye"], st["theta_e"], st["vxr"], st["vyr"], st["wr"], kt=st["kt"], eta=st["eta"], **on
     )
     if ax is None:
         fig = plt.figure(figsize=FIGSIZE)
         ax = fig.add_subplot(projection="3d")
-    plot_octahedron(ax, V=st["V"], d=st["d"], label_vertices=False, title=title)
+    if base is None:
+        plot_octahedron(ax, V=st["V"], d=st["d"], label_vertices=False, title=title)
+    else:
+        plot_polytope(ax, base=base, show_vertices=False, title=title)
     p = pts.as_dict()
     for a, b, name, color in _VECTORS:
         u, v = p[a], p[b]
