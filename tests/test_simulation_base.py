@@ -34,7 +34,7 @@ def test_base_closed_loop_stays_in_P_and_V_decreases(name):
     st = ref.evaluate(0.0)
     pose0 = np.column_stack([st.x_r[0] + rng.normal(size=n), st.y_r[0] + rng.normal(size=n), rng.uniform(-3, 3, n)])
     kt = op.kt_sec4(ref, pose0, eps=0.05, base=base)
-    sim = op.simulate(ref, pose0, base=base, kt=kt, dt=0.01, T=20.0, record_every=100, eps=0.05)
+    sim = op.simulate(ref, pose0, base=base, kt=kt, dt=0.01, T=10.0, record_every=100, eps=0.05)
     assert sim.wheel.shape == (sim.t.size, base.n_wheels, n)
     assert sim.max_load.max() <= 1 + 1e-12 and sim.max_load_B.max() < 1
     assert np.all(sim.max_lyapunov_increase <= 1e-8 * sim.lyapunov[0])

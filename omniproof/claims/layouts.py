@@ -508,10 +508,8 @@ for _name in LAYOUTS:
         _register(_name, _kind)
 
 
-_FINDINGS = (
-    "layout", "P", "(5) enough for (12)", "D", "k_t (Sec. 4 errors)", "law in P", "gains > 0", "inductive step",
-    "MC violations", "MC max load", "MC V increases", "MC converged",
-)  # fmt: skip
+_FINDINGS = ("layout", "P", "(5) enough for (12)", "D", "k_t (Sec. 4 errors)", "law in P", "gains > 0", "induction")
+_FINDINGS_MC = ("MC violations", "MC max load", "MC V increases", "MC converged")
 
 
 @dataclass(frozen=True, repr=False)
@@ -521,38 +519,48 @@ class LayoutFindings(Tabular):
 
     rows: tuple[tuple[str, ...], ...]
     note: str
+    header: tuple[str, ...] = _FINDINGS + _FINDINGS_MC
 
     def table(self) -> str:
         """Plain text."""
-        return "\n".join("  ".join(r) for r in ((_FINDINGS,) + self.rows)) + "\n" + self.note
+        return "\n".join("  ".join(r) for r in ((self.header,) + self.rows)) + ("\n" + self.note).rstrip()
 
     def markdown(self) -> str:
         """Markdown table and the size note."""
-        return md_table(_FINDINGS, self.rows) + f"\n\n{self.note}"
+        return md_table(self.header, self.rows) + (f"\n\n{self.note}" if self.note else "")
 
 
-def layout_findings() -> LayoutFindings:
-    """Run every layout claim (the proofs and campaigns are cached) and tabulate what they found."""
+def layout_findings(*, monte_carlo: bool = True) -> LayoutFindings:
+    """Run the layout claims (the proofs and campaigns are cached) and tabulate what they found.
+
+    ``monte_carlo=False`` leaves out the Monte Carlo claims (and their columns): the proofs only.
+    """
     rows = []
+    kinds = [k for k in _CHECKS if monte_carlo or not k.startswith("mc-")]
     for n in LAYOUTS:
-        r = {k: run_claim(f"layout-{n}-{k}") for k in _CHECKS}
-        poly, kt, mc = r["polytope"].data, r["kt-bound"].data, r["mc-inputs-inside"].data
+        r = {k: run_claim(f"layout-{n}-{k}") for k in kinds}
+        poly, kt = r["polytope"].data, r["kt-bound"].data
         ref = r["reference-condition"]
         enough = {"verified": "yes", "corrected": "no: corrected"}.get(ref.verdict, ref.verdict)
-        rows.append(
-            (
-                n,
-                f"{len(poly['vertices'])} vertices, {len(poly['facets'])} facets ({poly['shape']})",
-                enough,
-                f"{kt['D']} = {kt['D_float']:.4f}",
-                f"{kt['kt_closed_form_sec4_errors']:.4e}",
-                r["law-inside"].verdict,
-                r["gains-positive"].verdict,
-                r["invariance"].verdict,
+        row = (
+            n,
+            f"{len(poly['vertices'])} vertices, {len(poly['facets'])} facets ({poly['shape']})",
+            enough,
+            f"{kt['D']} = {kt['D_float']:.4f}",
+            f"{kt['kt_closed_form_sec4_errors']:.4e}",
+            r["law-inside"].verdict,
+            r["gains-positive"].verdict,
+            r["invariance"].verdict,
+        )
+        if monte_carlo:
+            mc = r["mc-inputs-inside"].data
+            row += (
                 f"{mc['violations']} of {mc['samples']:,}",
                 f"{mc['max_load']:.6f}",
                 str(r["mc-lyapunov"].data["lyapunov_increases"]),
                 f"{r['mc-converge'].data['converged']} of {mc['samples']:,}",
             )
-        )
+        rows.append(row)
+    if not monte_carlo:
+        return LayoutFindings(tuple(rows), "", _FINDINGS)
     return LayoutFindings(tuple(rows), campaign(LAYOUTS[0]).size_note())

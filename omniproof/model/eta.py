@@ -170,7 +170,7 @@ class EtaPerRobot:
             raise ValueError(f"{param} per robot must be names in {', '.join(map(repr, ETAS))}; got {bad or names!r}")
         self.names = names
         arr = np.array(names)
-        self._masks = tuple((ETAS[n], np.flatnonzero(arr == n)) for n in sorted(set(names)))
+        self._masks = tuple((ETAS[n], arr == n) for n in sorted(set(names)))
         self._one = ETAS[names[0]] if len(self._masks) == 1 else None
         self.__name__ = "per-robot"
 
@@ -180,9 +180,10 @@ class EtaPerRobot:
             raise ValueError(f"eta per robot expects a last axis of {len(self.names)} robots; got shape {x.shape}")
         if self._one is not None:
             return self._one(x)
-        out = np.empty_like(x)
-        for fn, m in self._masks:
-            out[..., m] = fn(x[..., m])
+        (f0, _), *rest = self._masks
+        out = f0(x)  # every function on every robot, then each robot's own (elementwise: the same bits)
+        for fn, m in rest:
+            out = np.where(m, fn(x), out)
         return out
 
 
