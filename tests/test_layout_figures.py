@@ -52,3 +52,15 @@ def test_layout_table_names_shapes_symmetry_and_lever():
     assert t.rows[0][7] == "7/10 = 0.7000"
     assert "| kiwi | 3 | 1, 1, 1 | 8 | 6 | parallelepiped | no | 4/15 = 0.2667 |" in t.markdown()
     assert "facets n . (v_x, v_y, omega) <= 1:" in repr(polytope_check(PRESETS["kiwi"]))
+
+
+def test_wheel_speed_figure_of_a_base_run_shows_its_wheels_and_limits():
+    """The irregular base: five rim speeds and its two limits (1 and 0.5), each as +-V."""
+    import omniproof as op
+    from omniproof.report.plotting.simulation import plot_wheel_speeds
+
+    run = op.simulate(op.sec4_reference(), (-0.5, 0.2, 0.0), base=PRESETS["irregular"], kt=1e-4, dt=0.01, T=0.5)
+    fig = plot_wheel_speeds(run)
+    levels = sorted({round(float(ln.get_ydata()[0]), 12) for ln in fig.axes[0].lines[5:]})
+    assert len(fig.axes[0].lines) == 5 + 4 and levels == [-1.0, -0.5, 0.5, 1.0]
+    plt.close(fig)

@@ -101,15 +101,16 @@ def plot_load(result: SimResult, *, robot: int = 0, fig: Figure | None = None) -
 
 
 def plot_wheel_speeds(result: SimResult, *, robot: int = 0, fig: Figure | None = None) -> Figure:
-    """The four wheel speeds of eq. (2) and the limit ``|v_iw| <= V``."""
+    """The four wheel speeds of eq. (2) and the limit ``|v_iw| <= V`` (a run on a base: its n rim speeds and limits)."""
     j = _check_robot(result, robot)
     fig = _fig(fig, "wheels")
     ax = fig.subplots()
-    for i in range(4):
+    for i in range(result.wheel.shape[1]):
         ax.plot(result.t, result.wheel[:, i, j], lw=1.1, label=f"$v_{{{i + 1}w}}$")
-    V = float(result.V[j])
-    ax.axhline(V, color="r", lw=1.0, ls="--", label="$\\pm V$")
-    ax.axhline(-V, color="r", lw=1.0, ls="--")
+    limits = [float(result.V[j])] if result.base is None else sorted(set(result.base.limits.tolist()))
+    for k, V in enumerate(limits):
+        ax.axhline(V, color="r", lw=1.0, ls="--", label="$\\pm V$" if k == 0 else None)
+        ax.axhline(-V, color="r", lw=1.0, ls="--")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("wheel speed [m/s]")
     ax.set_title(f"wheel speeds (2), max |v_iw| over every step {result.max_wheel_speed[j]:.4f} m/s")
