@@ -1,6 +1,7 @@
 """``omniproof bench``: how fast the Sec. 4 simulation (eq. 1, 6, 15 under RK4) runs, the plain numpy way
 and the fast numba kernel side by side (:mod:`omniproof.simulation.bench`); or, with ``--proofs``, seconds
-per z3 proof (:mod:`omniproof.proofs.bench`).  A benchmark prints figures; it asserts nothing about speed.
+per proof, z3 and cvc5, for every obligation ``verify`` runs (:mod:`omniproof.proofs.bench`).  A benchmark
+prints figures; it asserts nothing about speed.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from ..proofs.bench import run_proof_bench
 from ..simulation.bench import PLAIN_DT, format_bench, run_bench
 from .modes import ModeOptions
 
-__all__ = ["add_cli", "GLOSSARY"]
+__all__ = ["add_cli", "GLOSSARY", "verify_obligations"]
 
 _SIMULATION, _PROOFS = "the simulation benchmark", "--proofs"
 _OPTIONS = ModeOptions("bench")
@@ -24,7 +25,7 @@ _PRF = {k: v.default for k, v in inspect.signature(run_proof_bench).parameters.i
 _DESCRIPTION = (
     "Time the Sec. 4 simulation (N robots with random initial poses tracking the Sec. 4 reference under "
     "the derived law (15), V = 2, d = 0.7, classical RK4) in four ways, and measure how accurate each "
-    "is. With --proofs, time every z3 proof instead. The figures depend on the machine and its load; "
+    "is. With --proofs, time every solver proof instead (z3 and cvc5). The figures depend on the machine and its load; "
     "nothing is asserted about speed."
 )
 
@@ -58,12 +59,28 @@ GLOSSARY = (
     "  numba compile      the fast kernel is compiled (or loaded from numba's cache) once first; that time\n"
     "                     is reported apart and not counted\n"
     "\n"
-    "--proofs: every z3 obligation of omniproof (the Sec. 3.2 chain, the k_t bound (13)-(14), the\n"
-    "construction (15), derived and as printed) is proved --repeat times, each time in a fresh solver;\n"
-    "the figure is the median solver time in seconds.\n"
+    "--proofs: every solver obligation that verify runs (recorded while the claim checks that may use a\n"
+    "solver run: eq. (2)-(3), (5), (12), the k_t bound (13)-(14), the Sec. 3.2 chain, the invariance of\n"
+    "{V <= V(0)}, the construction (15), derived and as printed) is asked --repeat times, each time in\n"
+    "fresh solvers: z3, z3 on its hypotheses alone, cvc5 on its SMT-LIB text; the figures are the\n"
+    "median seconds per solver.\n"
     "\n"
     "exit codes: 0 done, 2 bad input, 130 interrupted"
 )
+
+
+def verify_obligations(ids: list[str] | None = None, *, results: list | None = None) -> list:
+    """(group, Obligation) for every solver obligation that ``verify`` runs: the claim checks that may use a
+    solver (:func:`omniproof.claims.obligations.solver_claim_ids`, or ``ids``) are run (or their ``results``
+    given) and every :func:`omniproof.proofs.smt.prove` call they made is kept; the group is the first claim
+    that asked it."""
+    from ..claims import run_claims
+    from ..claims.obligations import obligation_table, solver_claim_ids
+
+    if results is None:
+        results = run_claims(ids or solver_claim_ids())
+    table = obligation_table(results)
+    return [(rec.asked_by[0], rec.obligation) for rec in table if rec.obligation is not None]
 
 
 def _cmd(args: argparse.Namespace) -> int:
@@ -71,8 +88,10 @@ def _cmd(args: argparse.Namespace) -> int:
     _OPTIONS.check(args, mode)
     if args.proofs:
         from ..proofs.bench import format_proof_bench
+        from ..util.validate import check_int
 
-        pb = run_proof_bench(_PRF["repeat"] if args.repeat is None else args.repeat)
+        repeat = check_int("repeat", _PRF["repeat"] if args.repeat is None else args.repeat, 1)
+        pb = run_proof_bench(verify_obligations(), repeat)
         print(json.dumps(pb.to_dict(), indent=2) if args.json else format_proof_bench(pb))
         return 0
     given = {k: getattr(args, k) for k in _SIM if getattr(args, k, None) is not None}
@@ -91,7 +110,9 @@ def add_cli(sub: argparse._SubParsersAction) -> None:
     )
     sim = (_SIMULATION,)
     mode = p.add_argument_group("mode (default: the simulation benchmark)").add_mutually_exclusive_group()
-    mode.add_argument("--proofs", action="store_true", help="instead: seconds per z3 proof, every obligation")
+    mode.add_argument(
+        "--proofs", action="store_true", help="instead: seconds per proof (z3, cvc5), every obligation verify runs"
+    )
 
     g = p.add_argument_group("simulation benchmark")
     add = _OPTIONS.add
