@@ -119,10 +119,6 @@ def _truth(status: str) -> bool | None:
     return {"proved": True, "counterexample": False}.get(status)
 
 
-def _obl(results) -> list[dict]:
-    return [{"name": r.name, "status": r.status, "seconds": round(r.seconds, 4)} for r in results]
-
-
 def _secs(results) -> float:
     return sum(r.seconds for r in results)
 
@@ -199,7 +195,7 @@ def _law_inside(name: str) -> Outcome:
         + obligations_markdown(lemmas)
         + f"\n\nSampling (evidence): {s}"
     )
-    return decide(holds, ev, details=details, data={"obligations": _obl(lemmas), "sampling": s, "numbers": L.numbers})
+    return decide(holds, ev, details=details, data={"sampling": s, "numbers": L.numbers}, obligations=lemmas)
 
 
 def _gains_positive(name: str) -> Outcome:
@@ -227,7 +223,8 @@ def _gains_positive(name: str) -> Outcome:
         "0 < x < inf (then B, C, D are strictly inside P and every ray has positive length)",
         counterexample=cex,
         details=obligations_markdown([w.result, *strict]) + f"\n\nWitness replayed through omniproof.control: {rep}",
-        data={"obligations": _obl([w.result, *strict]), "witness": rep},
+        data={"witness": rep},
+        obligations=[w.result, *strict],
     )
 
 
@@ -242,7 +239,9 @@ def _reference_condition(name: str) -> Outcome:
     rep = replay_reference_witness(R) if holds is False else None
     if holds is False:
         if rep is None or not rep["replays"]:
-            return decide(None, f"{name}: (5) => (12) fails for some wheel, but no witness replays", data={})
+            return decide(
+                None, f"{name}: (5) => (12) fails for some wheel, but no witness replays", obligations=R.results
+            )
         cex = {k: (round(v, 12) if isinstance(v, float) else v) for k, v in rep.items()}
         cex["z3_model"] = R.witness.model
     corr = _truth(R.sym_status)
@@ -266,7 +265,8 @@ def _reference_condition(name: str) -> Outcome:
         "strictly inside P under (13) (claim layout-" + name + "-kt-bound)",
         counterexample=cex,
         details=obligations_markdown(R.results) + (f"\n\nReplay of the witness: {rep}" if rep else ""),
-        data={"obligations": _obl(R.results), "omega_symmetric": base.omega_symmetric, "replay": rep},
+        data={"omega_symmetric": base.omega_symmetric, "replay": rep},
+        obligations=R.results,
     )
 
 
@@ -302,9 +302,9 @@ def _kt_bound(name: str) -> Outcome:
         "a = x_e(0)^2 + y_e(0)^2. |sin x / x| <= 1 is checked separately (sympy and a grid: "
         f"{sc.holds}).\n\n" + obligations_markdown(res)
     )
-    data = {"D": str(C.D), "D_float": D, "rho_w": str(C.rho_w), "h": [str(h) for h in C.h], "obligations": _obl(res)}
+    data = {"D": str(C.D), "D_float": D, "rho_w": str(C.rho_w), "h": [str(h) for h in C.h]}
     data |= {"kt_eq13_sec4_errors": k13, "kt_closed_form_sec4_errors": k14}
-    return decide(holds, ev, details=details, data=data)
+    return decide(holds, ev, details=details, data=data, obligations=res)
 
 
 def _invariance(name: str) -> Outcome:
@@ -334,7 +334,8 @@ def _invariance(name: str) -> Outcome:
         "a margin, is forward invariant; solutions read as absolutely continuous, Vdot almost everywhere.)\n\n"
         + obligations_markdown([*Inv.enlarged, Inv.vdot])
     )
-    return decide(_truth(status), ev, details=details, data={"parts": {k: chain_status(v) for k, v in parts.items()}})
+    data = {"parts": {k: chain_status(v) for k, v in parts.items()}}
+    return decide(_truth(status), ev, details=details, data=data, obligations=allr)
 
 
 # ------------------------------------------------------------------------------------------------ Monte Carlo
