@@ -15,12 +15,14 @@ Verdicts
 Methods (kinds of evidence, kept apart)
 ---------------------------------------
 ``symbolic identity`` (sympy simplification to zero plus random numeric evaluation),
-``solver proof`` (z3: the negation is unsat), ``sampling`` (random points; evidence, not proof),
+``solver proof`` (z3: the negation is unsat; cvc5 agrees or is undecided; the hypotheses are satisfiable;
+see :func:`decide`), ``sampling`` (random points; evidence, not proof),
 ``simulation`` (integrated trajectories; evidence, not proof), ``text consistency`` (the printed
 text compared with itself or with the derivation).
 
 Layer 5, the claims: this registry and one module of checks per part of the paper (``sec2``, ``sec3_1``,
-``sec3_2_kt``, ``sec3_2_construction``, ``sec4``, ``montecarlo``).
+``sec3_2_kt``, ``sec3_2_construction``, ``sec4``, ``montecarlo``), and ``layouts`` (the paper's statements on
+other wheel layouts).
 
 May import: :mod:`omniproof.util`, :mod:`omniproof.model`, :mod:`omniproof.symbolic`, :mod:`omniproof.proofs`,
 :mod:`omniproof.simulation`; never the report or the command line.
@@ -31,9 +33,11 @@ from __future__ import annotations
 import importlib
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
+
+from ..proofs.smt import Obligation, ProofResult, collect, solver_summary, unique_results
 
 __all__ = [
     "VERDICTS",
@@ -53,7 +57,7 @@ VERDICTS = ("verified", "corrected", "refuted", "inconclusive")
 METHODS = ("symbolic identity", "solver proof", "sampling", "simulation", "text consistency")
 
 # Modules that register claims, in the paper's reading order.
-_CLAIM_MODULES = ("sec2", "sec3_1", "sec3_2_kt", "sec3_2_construction", "sec4", "montecarlo")
+_CLAIM_MODULES = ("sec2", "sec3_1", "sec3_2_kt", "sec3_2_construction", "sec4", "montecarlo", "layouts")
 
 
 @dataclass(frozen=True)
@@ -75,6 +79,8 @@ class Outcome:
         (and for the printed form of ``corrected`` ones when it has one).
     data : dict
         Numbers the check measured (kept in the JSON output).
+    proofs : tuple of ProofResult
+        The solver obligations the verdict rests on (``data["obligations"]`` is their JSON form).
     """
 
     verdict: str
@@ -83,10 +89,26 @@ class Outcome:
     corrected: str | None = None
     counterexample: dict[str, Any] | None = None
     data: dict[str, Any] = field(default_factory=dict)
+    proofs: tuple[ProofResult, ...] = ()
 
     def __post_init__(self) -> None:
         if self.verdict not in VERDICTS:
             raise ValueError(f"verdict must be one of {VERDICTS}; got {self.verdict!r}")
+
+
+def _gate(out: Outcome, obligations: Sequence[ProofResult]) -> Outcome:
+    """``out`` resting on ``obligations`` by the rule of :func:`omniproof.proofs.smt.solver_status`: inconclusive
+    on a disagreement between z3 and cvc5 or a vacuous proof; the obligations kept in ``data``."""
+    proofs = tuple(unique_results(obligations))
+    summary = solver_summary(proofs)
+    data = dict(out.data)
+    data["obligations"] = [r.to_dict() for r in proofs]
+    data["solvers"] = summary.to_dict()
+    if summary.status == "inconclusive":
+        evidence = f"{summary.note}; {out.evidence}"
+        return Outcome("inconclusive", evidence, out.details, out.corrected, None, data, proofs)
+    return Outcome(out.verdict, f"{out.evidence} [{summary.note}]", out.details, out.corrected,
+                   out.counterexample, data, proofs)  # fmt: skip
 
 
 def decide(
@@ -98,14 +120,37 @@ def decide(
     counterexample: dict[str, Any] | None = None,
     details: str = "",
     data: dict[str, Any] | None = None,
+    obligations: Sequence[ProofResult] | None = None,
 ) -> Outcome:
     """Turn computed truth values into a verdict.
 
     ``printed_holds`` True -> verified.  False -> corrected when a derived form was checked and holds
     (``corrected_holds`` True, with ``corrected`` naming it), else refuted (a counterexample is then
     required).  None (undecided) -> inconclusive.
+
+    ``obligations``: every solver obligation the check used (required for a solver proof).  By the rule of
+    :func:`omniproof.proofs.smt.solver_status`, a disagreement between z3 and cvc5 or a vacuous proof in any
+    of them makes the verdict inconclusive, whatever the truth values say; the evidence line then starts
+    with the reason, otherwise it ends with who decided what (:attr:`SolverSummary.note`).  They are kept
+    in ``data["obligations"]`` ({name, z3, cvc5, hypotheses_sat, seconds, ...} each) and
+    ``data["solvers"]`` (the counts).  A check that names no obligations but asks the solvers gets the same
+    rule applied by :func:`run_claim` to every obligation it asked.
     """
     data = dict(data or {})
+    proofs: tuple[ProofResult, ...] = ()
+    if obligations:
+        if "obligations" in data:
+            raise ValueError("data must not hold 'obligations' when obligations are given (decide writes them)")
+        proofs = tuple(unique_results(obligations))
+        summary = solver_summary(proofs)
+        data["obligations"] = [r.to_dict() for r in proofs]
+        data["solvers"] = summary.to_dict()
+        if summary.status == "inconclusive":
+            printed_holds, corrected_holds = None, None
+            counterexample = None
+            evidence = f"{summary.note}; {evidence}"
+        else:
+            evidence = f"{evidence} [{summary.note}]"
     if printed_holds is None:
         verdict = "inconclusive"
     elif printed_holds:
@@ -120,7 +165,7 @@ def decide(
         if counterexample is None:
             raise ValueError("a refuted claim needs a concrete counterexample")
         verdict = "refuted"
-    return Outcome(verdict, evidence, details, corrected, counterexample, data)
+    return Outcome(verdict, evidence, details, corrected, counterexample, data, proofs)
 
 
 @dataclass(frozen=True)
@@ -152,6 +197,8 @@ class ClaimResult:
     data: dict[str, Any]
     seconds: float
     error: str | None = None
+    proofs: tuple[ProofResult, ...] = field(default=(), repr=False)
+    asked: tuple[tuple[Obligation, ProofResult], ...] = field(default=(), repr=False)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict (``id``, ``verdict``, ``method``, ``statement``, ``evidence``, ``seconds``, ...)."""
@@ -224,17 +271,23 @@ def get_claim(claim_id: str) -> Claim:
 
 
 def run_claim(claim_id: str) -> ClaimResult:
-    """Run one claim's check; a check that raises gives ``error`` set (and verdict inconclusive)."""
+    """Run one claim's check; a check that raises gives ``error`` set (and verdict inconclusive).
+
+    Every :func:`omniproof.proofs.smt.prove` call made during the check is kept in ``ClaimResult.asked``.
+    """
     c = get_claim(claim_id)
     t0 = time.perf_counter()
     error = None
-    try:
-        out = c.check()
-        if not isinstance(out, Outcome):
-            raise TypeError(f"check of {c.id} returned {type(out).__name__}, not Outcome")
-    except Exception as exc:  # noqa: BLE001 - a crashing check is reported, not hidden
-        error = f"{type(exc).__name__}: {exc}"
-        out = Outcome("inconclusive", f"check crashed: {error}", details="```\n" + traceback.format_exc() + "```")
+    with collect() as asked:  # every solver obligation the check asks (omniproof.claims.obligations)
+        try:
+            out = c.check()
+            if not isinstance(out, Outcome):
+                raise TypeError(f"check of {c.id} returned {type(out).__name__}, not Outcome")
+        except Exception as exc:  # noqa: BLE001 - a crashing check is reported, not hidden
+            error = f"{type(exc).__name__}: {exc}"
+            out = Outcome("inconclusive", f"check crashed: {error}", details="```\n" + traceback.format_exc() + "```")
+    if asked and not out.proofs and error is None and "obligations" not in out.data:
+        out = _gate(out, [r for _, r in asked])  # a check that asked the solvers but named no obligations
     seconds = time.perf_counter() - t0
     return ClaimResult(
         c.id,
@@ -250,6 +303,8 @@ def run_claim(claim_id: str) -> ClaimResult:
         out.data,
         seconds,
         error,
+        out.proofs,
+        tuple(asked),
     )
 
 

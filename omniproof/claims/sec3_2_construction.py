@@ -17,6 +17,7 @@ import sympy as sp
 from ..model.controller import control, control_eq9
 from ..model.eta import check_eta, eta_clip, eta_step
 from ..proofs.construction import all_lemmas, chain_inside, replay_witness, witness, witness_chain
+from ..proofs.law_forms import OUTPUTS
 from ..proofs.smt import ProofResult, obligations_markdown
 from ..simulation.eq15_sampling import LOAD_TOL, inside_sampling
 from ..simulation.eq15_sampling import SAMPLES as INSIDE_SAMPLES
@@ -35,8 +36,9 @@ __all__: list[str] = []
 _SEC = "3.2"
 
 
-@functools.cache
 def _lemmas(variant: str) -> dict[str, ProofResult]:
+    # not cached here: smt.prove answers a repeated obligation from memory, and each claim's check then asks
+    # (and records) every obligation it rests on
     return all_lemmas(variant)
 
 
@@ -52,10 +54,6 @@ def _agreement(variant: str) -> dict[str, float]:
 
 def _fmt(x: float) -> str:
     return f"{x:.6g}"
-
-
-def _obl_data(results) -> list[dict]:
-    return [{"name": r.name, "status": r.status, "seconds": round(r.seconds, 4), "model": r.model} for r in results]
 
 
 def _replayed(name: str, variant: str = "printed", *, eta: str = "tanh", extra: str = "") -> tuple:
@@ -209,7 +207,8 @@ def _eq15_term_claim(term: str, witness_name: str | None, extra_md: str = "", ex
                 f"`omniproof.control(variant='printed')`): {cex}"
             )
     data |= dict(extra_data or {})
-    return c, impl_ok, cex, md + extra_md, data
+    obl = [w.result] if witness_name else []
+    return c, impl_ok, cex, md + extra_md, data, obl
 
 
 @claim(
@@ -233,7 +232,7 @@ def check_eq15_vx():
     )
     brief = control(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, V=2.0, d=0.7, kt=1.6203e-4, variant="printed")
     brief_load = (abs(float(brief.vx)) + 0.7 * abs(float(brief.omega))) / 2.0
-    c, impl_ok, cex, md, data = _eq15_term_claim(
+    c, impl_ok, cex, md, data, obl = _eq15_term_claim(
         "v_x", "C-closed", extra, {"reading_b": rb, "example_load_printed": brief_load}
     )
     return decide(
@@ -246,6 +245,7 @@ def check_eq15_vx():
         counterexample=cex,
         details=md,
         data=data,
+        obligations=obl,
     )
 
 
@@ -258,7 +258,7 @@ def check_eq15_vx():
     assumptions=("d[.] is a bracket, not an absolute value",),
 )
 def check_eq15_vy():
-    c, impl_ok, cex, md, data = _eq15_term_claim("v_y", "D-closed")
+    c, impl_ok, cex, md, data, obl = _eq15_term_claim("v_y", "D-closed")
     return decide(
         c.agrees,
         f"derived - printed = {c.difference}; max |diff| {_fmt(c.max_abs_difference)}; printed D leaves eq. (3): "
@@ -268,6 +268,7 @@ def check_eq15_vy():
         counterexample=cex,
         details=md,
         data=data,
+        obligations=obl,
     )
 
 
@@ -280,7 +281,7 @@ def check_eq15_vy():
     method="symbolic identity",
 )
 def check_eq15_omega():
-    c, impl_ok, cex, md, data = _eq15_term_claim("omega", None)
+    c, impl_ok, cex, md, data, _ = _eq15_term_claim("omega", None)
     # numeric replay: omega_B >= 0 (so d[omega_B] = d|omega_B|), eta_2 = tanh != eta_3 = rational
     st = {"xe": 0.4, "ye": -0.3, "theta_e": -0.6, "vxr": 0.5, "vyr": 0.2, "wr": 0.6}
     kw = {"V": 2.0, "d": 0.7, "kt": 1.6203e-4, "eta1": "tanh", "eta2": "tanh", "eta3": "rational"}
@@ -319,13 +320,13 @@ def _printed_verdict(res: ProofResult, replay_ok: bool) -> bool | None:
     """True if z3 proved the printed form; False only when its counterexample replays numerically."""
     if res.proved:
         return True
-    if res.status == "counterexample" and replay_ok:
+    if res.refuted and replay_ok:
         return False
     return None
 
 
 def _gain_claim(term: str, witness_name: str, lemma_prefix: str):
-    c, impl_ok, cex, md, data = _eq15_term_claim(term, witness_name)
+    c, impl_ok, cex, md, data, wobl = _eq15_term_claim(term, witness_name)
     pl = _lemmas("printed")
     dl = _lemmas("derived")
     obl = [
@@ -333,11 +334,11 @@ def _gain_claim(term: str, witness_name: str, lemma_prefix: str):
         pl[f"{lemma_prefix}-pos"],
         dl[f"{lemma_prefix}-nonneg"],
         dl[f"{lemma_prefix}-pos"],
+        pl[f"{lemma_prefix}-pos-closed"],
     ]
     md += "\n\nSign of the gain (z3):\n\n" + obligations_markdown(obl)
-    data["obligations"] = _obl_data(obl)
-    derived_ok = all(r.proved for r in obl[2:])
-    return c, impl_ok and derived_ok, cex, md, data, obl
+    derived_ok = all(r.proved for r in obl[2:4])
+    return c, impl_ok and derived_ok, cex, md, data, obl + wobl
 
 
 @claim(
@@ -359,6 +360,7 @@ def check_eq15_kx():
         counterexample=cex,
         details=md,
         data=data,
+        obligations=obl,
     )
 
 
@@ -380,6 +382,7 @@ def check_eq15_ky():
         counterexample=cex,
         details=md,
         data=data,
+        obligations=obl,
     )
 
 
@@ -392,7 +395,9 @@ def check_eq15_ky():
 )
 def check_eq15_ktheta():
     pl, dl = _lemmas("printed"), _lemmas("derived")
-    obl = [pl["k_theta-nonneg"], pl["k_theta-pos"], dl["k_theta-nonneg"], dl["k_theta-pos"]]
+    obl = [pl["k_theta-nonneg"], pl["k_theta-pos"], dl["k_theta-nonneg"], dl["k_theta-pos"], pl["k_theta-pos-closed"]]
+    # positivity needs D strictly inside: from B strictly inside (eq. 13) when eta_1, eta_2 < 1
+    strict = [dl["C-strict"], dl["D-strict"]]
     w, rep = _replayed("k_theta-nonneg")
     replay_ok = rep is not None and rep.violated
     c = _comparisons()["k_theta"]
@@ -403,7 +408,11 @@ def check_eq15_ktheta():
         + _term_md(c)
         + "\n\nThe printed k_theta is DP_omega scaled by eta_3, without "
         "the division by theta_e that k_x (/x_e) and k_y (/y_e) have; with it, omega = omega_B + k_theta theta_e "
-        "is the third line of (15) (DE = k_theta theta_e, eq. 11)."
+        "is the third line of (15) (DE = k_theta theta_e, eq. 11).\n\n"
+        "Conditions of the derived k_theta (z3): >= 0 whenever D is in the octahedron and eta_3 in [0, 1] "
+        "(`k_theta-nonneg`); > 0 for theta_e != 0 when D is strictly inside and eta_3 > 0 (`k_theta-pos`); D is "
+        "strictly inside when B is (eq. 13) and eta_1, eta_2 < 1 (`C-strict`, `D-strict`):\n\n"
+        + obligations_markdown(strict)
     )
     if cex:
         md += f"\n\nCounterexample (z3 witness {w.result.seconds:.3f} s, replayed): {cex}"
@@ -412,17 +421,60 @@ def check_eq15_ktheta():
         f"printed k_theta >= 0: z3 {obl[0].status} ({obl[0].seconds:.3f} s), replay k_theta = "
         f"{_fmt(cex['k_theta']) if cex else 'n/a'} at theta_e = {_fmt(cex['theta_e']) if cex else 'n/a'}; "
         f"derived (/theta_e) >= 0 and > 0: {obl[2].status}, {obl[3].status} ({obl[2].seconds + obl[3].seconds:.3f} s)",
-        corrected_holds=obl[2].proved and obl[3].proved and _agreement("derived")["k_theta"] < 1e-12,
-        corrected="k_theta = eta_3(|theta_e|)[sign(theta_e)(V - |v_x| - |v_y|)/d - omega_B]/theta_e",
+        corrected_holds=obl[2].proved
+        and obl[3].proved
+        and all(r.proved for r in strict)
+        and _agreement("derived")["k_theta"] < 1e-12,
+        corrected="k_theta = eta_3(|theta_e|)[sign(theta_e)(V - |v_x| - |v_y|)/d - omega_B]/theta_e; it is >= 0, "
+        "and > 0 for theta_e != 0 when eta_1(|x_e|) < 1, eta_2(|y_e|) < 1 and eta_3(|theta_e|) > 0 "
+        "(with B strictly inside, eq. 13: then D is strictly inside)",
         counterexample=cex,
         details=md,
-        data={"obligations": _obl_data(obl)},
+        obligations=[*obl, *strict, w.result],
     )
 
 
 # --------------------------------------------------------------------------------------------------
 # inside the octahedron
 # --------------------------------------------------------------------------------------------------
+
+
+def _forms(variant: str, witnesses=None):
+    """The z3, numpy and sympy forms of the law compared (:func:`omniproof.proofs.law_forms.law_agreement`)."""
+    from ..proofs.law_forms import law_agreement
+
+    return law_agreement(variant, n_random=pick(2000, 400), witnesses=witnesses)
+
+
+def _forms_line(forms) -> str:
+    worst = max((v for d in forms.max_diff.values() for v in d.values()), default=0.0)
+    return (
+        f"the {', '.join(forms.forms)} forms of the law {'agree' if forms.agree else 'DISAGREE'} at "
+        f"{forms.n_witness} solver witnesses and {forms.n_random} random states (max rel. diff {worst:.1e})"
+    )
+
+
+def _forms_md(forms) -> str:
+    rows = ["| form | " + " | ".join(OUTPUTS) + " |", "|---|" + "---|" * len(OUTPUTS)]
+    for f, d in forms.max_diff.items():
+        rows.append(f"| {f} vs {forms.forms[0]} | " + " | ".join(f"{d[k]:.1e}" for k in OUTPUTS) + " |")
+    return (
+        f"One law, three forms (`omniproof.proofs.law_forms`): the z3 terms the lemmas are about, the numpy law "
+        f"the simulations run and the sympy derivation, {forms.variant}, compared at every solver witness "
+        f"({forms.n_witness}) and {forms.n_random} random states (seed {forms.seed}); largest relative "
+        f"differences (tolerance {forms.tol:g}):\n\n" + "\n".join(rows)
+    )
+
+
+def _forms_data(forms) -> dict:
+    return {
+        "forms": list(forms.forms),
+        "agree": forms.agree,
+        "n_witness": forms.n_witness,
+        "n_random": forms.n_random,
+        "seed": forms.seed,
+        "max_diff": forms.max_diff,
+    }
 
 
 @claim(
@@ -443,16 +495,20 @@ def check_eq15_inside():
     w = witness_chain("derived")
     names = ("C-closed", "D-closed", "E-closed", "C-strict", "D-strict", "E-strict")
     obl = [dl[n] for n in names] + [w.result]
-    holds = None if ch.status == "unknown" else ch.status == "proved"
+    holds = {"proved": True, "counterexample": False}.get(ch.status)
+    forms = _forms("derived")
+    if holds and not forms.agree:
+        holds = None  # the proved z3 law is then not the simulated numpy law
     total = sum(r.seconds for r in obl)
     return decide(
         holds,
         f"chain B strictly inside => C, D, E in eq. (3): {ch.status}; strictly inside if every eta < 1: "
-        f"{ch.strict_status}; 7 obligations, {total:.3f} s z3 in all",
+        f"{ch.strict_status}; 7 obligations, {total:.3f} s z3 in all; {_forms_line(forms)}",
         details=obligations_markdown(obl) + "\n\nEach lemma quantifies over every point Q of the octahedron, so they "
         "chain: B strictly inside (eq. 13) => C closed => D closed => E closed. The last row is a monolithic "
-        "cross-check on the chain with v_xr = v_yr = 0.",
-        data={"obligations": _obl_data(obl), "chain": ch.status, "strict_chain": ch.strict_status},
+        "cross-check on the chain with v_xr = v_yr = 0.\n\n" + _forms_md(forms),
+        data={"chain": ch.status, "strict_chain": ch.strict_status, "law_forms": _forms_data(forms)},
+        obligations=obl,
     )
 
 
@@ -506,22 +562,28 @@ def check_eq15_printed_inside():
     ch = chain_inside(pl, "printed")
     w = witness_chain("printed")
     rep = replay_witness(w) if w.inputs is not None else None
-    obl = [pl[n] for n in ("C-closed", "D-closed", "E-closed")] + [w.result]
-    if w.result.status == "proved":
+    obl = [pl[n] for n in ("C-closed", "D-closed", "E-closed", "C-strict", "D-strict", "E-strict")] + [w.result]
+    if w.result.proved:
         holds = True
     elif rep is not None and rep.violated:
         holds = False
     else:
         holds = None
     cex = _cex(w, rep) if rep is not None and rep.violated else None
+    forms = _forms("printed", [*pl.values(), w.result])
+    if not forms.agree:
+        holds = None  # the z3 witness would then not be about the law the replay runs
     return decide(
         holds,
         f"printed chain: {ch.status}; witness (z3 {w.result.seconds:.3f} s) replayed: load of E "
-        f"{_fmt(cex['load_E']) if cex else 'n/a'} > 1 with B load {_fmt(cex['load_B']) if cex else 'n/a'}",
+        f"{_fmt(cex['load_E']) if cex else 'n/a'} > 1 with B load {_fmt(cex['load_B']) if cex else 'n/a'}; "
+        + _forms_line(forms),
         counterexample=cex,
         details=obligations_markdown(obl)
-        + f"\n\nCounterexample replayed through `omniproof.control(variant='printed')`: {cex}",
-        data={"obligations": _obl_data(obl), "chain": ch.status},
+        + f"\n\nCounterexample replayed through `omniproof.control(variant='printed')`: {cex}\n\n"
+        + _forms_md(forms),
+        data={"chain": ch.status, "law_forms": _forms_data(forms)},
+        obligations=obl,
     )
 
 
@@ -542,7 +604,7 @@ def check_eq15_printed_inside():
 def check_gains_positive():
     dl = _lemmas("derived")
     w, rep = _replayed("k_y-pos-closed", "derived", eta="clip", extra="omega_r=0")
-    pos_closed = [dl["k_y-pos-closed"], dl["k_theta-pos-closed"]]
+    pos_closed = [dl["k_y-pos-closed"], dl["k_theta-pos-closed"], dl["k_x-pos-closed"]]
     strict = [
         dl[n]
         for n in (
@@ -575,11 +637,8 @@ def check_gains_positive():
         details=obligations_markdown(pos_closed + strict)
         + f"\n\nCounterexample (z3 witness {w.result.seconds:.3f} s on the chain, eta = min(x,1), replayed): {cex}. "
         "The printed k_theta is also negative for theta_e < 0 (claim eq15-ktheta).",
-        data={
-            "obligations": _obl_data(pos_closed + strict),
-            "clip_paper_admissible": clip.paper,
-            "clip_strict": clip.strict,
-        },
+        data={"clip_paper_admissible": clip.paper, "clip_strict": clip.strict},
+        obligations=[*pos_closed, *strict, w.result],
     )
 
 
@@ -650,5 +709,6 @@ def check_eta_properties():
             "V <= V(0) lies in the box (|x_e|, |y_e| <= sqrt(2 V(0)) < 1, |theta_e| <= sqrt(2 V(0) k_t) < 1), so the "
             "gains stay 0 and (8) fails.\n\n" + obligations_markdown(strict)
         ),
-        data={"n": n, "n_nonzero_gain": n_nonzero, "V0": V0, "obligations": _obl_data(strict)},
+        data={"n": n, "n_nonzero_gain": n_nonzero, "V0": V0},
+        obligations=strict,
     )

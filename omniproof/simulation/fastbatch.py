@@ -325,22 +325,23 @@ NWMAX = 8
 
 @_inl
 def _ray(BP, qx, qy, qw, k, s):
-    """``max(0, min over wheels with a_ik != 0 of (V_i - s sign(a_ik) a_i . Q) / |a_ik|)`` (OmniBase._ray)."""
+    """``max(0, min over wheels with a_ik != 0 of (V_i - s sign(a_ik) a_i . Q) (1/|a_ik|))`` (OmniBase._ray)."""
     t = np.inf
     for i in range(NWMAX):
         a = BP[i, k]
         aq = BP[i, 0] * qx + BP[i, 1] * qy + BP[i, 2] * qw
-        ti = (BP[i, 3] - s * (1.0 if a > 0.0 else -1.0) * aq) / abs(a)
+        ti = (BP[i, 3] - s * (1.0 if a > 0.0 else -1.0) * aq) * BP[i, 4 + k]
         t = ti if (a != 0.0) & (ti < t) else t
     return t if t > 0.0 else 0.0
 
 
 @_inl
 def _bload(BP, u0, u1, u2, col):
-    """``max_i |r_i . u|`` over the rows ``r_i`` in columns ``col..col+2`` of BP (load: scaled rows; wheels: A)."""
+    """``max_i |a_i . u| / V_i`` (``col = 4``: the load, OmniBase._load) or ``max_i |a_i . u|`` (``col = 0``)."""
     m = 0.0
     for i in range(NWMAX):
-        v = abs(BP[i, col] * u0 + BP[i, col + 1] * u1 + BP[i, col + 2] * u2)
+        v = abs(BP[i, 0] * u0 + BP[i, 1] * u1 + BP[i, 2] * u2)
+        v = v / BP[i, 3] if col == 4 else v
         m = v if v > m else m
     return m
 
@@ -820,8 +821,10 @@ def simulate_batch(
     if base is not None:
         nw = base.n_wheels
         BP[:nw, 0:3] = np.asarray(base.matrix, dtype=float)
+        BP[:, 3] = 1.0  # rows past the base's: zero rows, no ray, no load
         BP[:nw, 3] = np.asarray(base.limits, dtype=float)
-        BP[:nw, 4:7] = np.asarray(base._scaled, dtype=float)
+        mag = np.abs(BP[:nw, 0:3])
+        BP[:nw, 4:7] = np.divide(1.0, mag, out=np.zeros_like(mag), where=mag != 0)
     dt = check_positive("dt", dt)
     T = check_positive("T", T)
     tol = check_positive("tol", tol)

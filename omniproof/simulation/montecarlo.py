@@ -51,10 +51,11 @@ from typing import Any
 
 import numpy as np
 
+from ..model.base import OmniBase
 from ..model.controller import VARIANTS
 from ..model.error_model import tracking_errors_core
 from ..model.gains import kt_closed_form, kt_from_bound
-from ..model.references import SinusoidReference
+from ..model.references import SinusoidReference, random_reference
 from ..util import config
 from ..util.progress import progress
 from ..util.validate import check_choice, check_int, check_positive
@@ -72,6 +73,8 @@ __all__ = [
     "PROBE_FACTORS",
     "ENGINES",
     "SAMPLES",
+    "LAYOUT_SAMPLES",
+    "LAYOUT_HORIZON",
     "HORIZON",
     "Case",
     "TrajectoryResult",
@@ -122,14 +125,17 @@ DT = 1e-2  # RK4 step (s)
 PROBE_FACTORS = (1.0, 3.0, 10.0, 30.0, 100.0, 1000.0, 10000.0)
 _BATCH = 1024
 #: Simulators a campaign can run on: the fast kernel (:func:`omniproof.simulation.fastbatch.simulate_batch`,
-#: every eta combination in one call) or the plain numpy one (:func:`omniproof.simulation.closed_loop.simulate`,
-#: one call per eta combination).  They agree to rounding (tests ``tests/test_fastbatch.py``).
+#: every eta combination in one call, also on a base) or the plain numpy one
+#: (:func:`omniproof.simulation.closed_loop.simulate`).  They agree to rounding (``tests/test_fastbatch.py``).
 ENGINES = ("fast", "numpy")
 
 
 #: Campaign size and horizon in full and fast mode (:func:`default_samples`, :func:`default_horizon`).
 SAMPLES = config.Size("{:,} trajectories", 10_000, 300)
 HORIZON = config.Size("horizon {:g} s", 60.0, 30.0)
+#: The same for a campaign on a wheel layout (``base=``; claims ``layout-<name>-mc-*``): fast mode runs one batch.
+LAYOUT_SAMPLES = config.Size("{:,} trajectories", 10_000, 12)
+LAYOUT_HORIZON = config.Size("horizon {:g} s", 60.0, 30.0)
 
 
 def default_samples() -> int:
@@ -253,7 +259,8 @@ class Case:
 
     ``reference`` is a one-robot :class:`omniproof.model.references.SinusoidReference`; ``pose0`` the initial
     pose ``(x, y, theta)``; ``errors0`` the eq. (6) errors at t = 0 it gives; ``kt`` the gain used
-    (``kt_factor`` times the ``kt_rule`` value).
+    (``kt_factor`` times the ``kt_rule`` value).  ``base`` (None: the paper's robot with ``V``, ``d``) is a wheel
+    layout; then ``V`` and ``d`` are NaN and k_t uses the base's lever D (:meth:`OmniBase.kt_lever`).
     """
 
     index: int
@@ -276,6 +283,7 @@ class Case:
     dt: float
     horizon: float
     result: TrajectoryResult | None = None
+    base: OmniBase | None = None
     engine: str = "fast"
 
     @property
@@ -313,7 +321,7 @@ class Case:
             "horizon": self.horizon,
             "engine": self.engine,
             "result": None if self.result is None else self.result.to_dict(),
-        }
+        } | ({} if self.base is None else {"V": None, "d": None, "base": self.base.to_dict()})
 
     @classmethod
     def from_dict(cls, d: Any) -> Case:
@@ -325,6 +333,7 @@ class Case:
         if missing:
             raise ValueError(f"replay case is missing the key(s) {', '.join(missing)} (needs {', '.join(keys)})")
         variant = check_choice("variant", d["variant"], VARIANTS)
+        base = None if d.get("base") is None else OmniBase.from_dict(d["base"])
         for k in ("eta1", "eta2", "eta3"):
             check_choice(k, d[k], ("tanh", "rational", "exp"))
         try:
@@ -343,15 +352,15 @@ class Case:
         dt, horizon = _check_dt_horizon(d["dt"], d["horizon"])
         errors0 = d.get("errors0")
         if errors0 is None:
-            e = initial_errors(ref, pose0)
+            e = initial_errors(ref, pose0)  # eq. (6) at t = 0
             errors0 = (float(e.x_e[0]), float(e.y_e[0]), float(e.theta_e[0]))
         res = d.get("result")
         return cls(
             index=int(d.get("index", 0)),
             seed=int(d.get("seed", 0)),
             variant=variant,
-            V=check_positive("V", d["V"]),
-            d=check_positive("d", d["d"]),
+            V=check_positive("V", d["V"]) if base is None else math.nan,
+            d=check_positive("d", d["d"]) if base is None else math.nan,
             eps=float(d.get("eps", float("nan"))),
             alpha=float(d.get("alpha", float("nan"))),
             mu=float(d.get("mu", float("nan"))),
@@ -367,6 +376,7 @@ class Case:
             dt=dt,
             horizon=horizon,
             result=None if res is None else TrajectoryResult.from_dict(res),
+            base=base,
             engine=check_choice("engine", d.get("engine", "fast"), ENGINES),
         )
 
@@ -385,9 +395,14 @@ def draw_case(
     kt_factor: float = 1.0,
     dt: float = DT,
     horizon: float = 60.0,
+    base: OmniBase | None = None,
     engine: str = "fast",
 ) -> Case:
     """Draw trajectory ``index`` of the campaign seeded ``seed`` (ranges: :data:`RANGES`).
+
+    With ``base`` (a wheel layout) V and d are not drawn: the reference's all-time bound of
+    ``base.reference_load`` is ``fill (1 - eps)`` (:func:`omniproof.model.references.random_reference`) and k_t
+    uses the base's lever ``D`` in place of d; the other draws are those below.
 
     The draws come from ``default_rng(SeedSequence(seed, spawn_key=(index,)))``, the ``index``-th child of
     ``SeedSequence(seed).spawn``: a trajectory does not depend on the campaign size or on chunking.
@@ -403,37 +418,52 @@ def draw_case(
     kt_factor = check_positive("kt_factor", kt_factor)
     dt, horizon = _check_dt_horizon(dt, horizon)
     engine = check_choice("engine", engine, ENGINES)
-    base = _draw(seed, index, kt_rule, float(kt_factor))
-    return replace(base, variant=variant, dt=dt, horizon=horizon, engine=engine)
+    if base is None:  # cached: the derived and printed campaigns and the k_t probe of a seed draw the same set-ups
+        return replace(_draw(seed, index, kt_rule, float(kt_factor)), variant=variant, dt=dt, horizon=horizon,
+                       engine=engine)  # fmt: skip
+    return replace(_draw_any(seed, index, variant, kt_rule, kt_factor, dt, horizon, base), engine=engine)
 
 
 @functools.lru_cache(maxsize=20_000)
 def _draw(seed: int, index: int, kt_rule: str, kt_factor: float) -> Case:
-    """The random part of :func:`draw_case` (cached: the derived and printed campaigns and the k_t probe of
-    one seed draw the same set-ups; variant, dt, horizon and engine are only labels of a case)."""
-    variant, dt, horizon = "derived", DT, 60.0
+    """:func:`draw_case` for the paper's robot (variant, dt, horizon, engine are only labels of a case)."""
+    return _draw_any(seed, index, "derived", kt_rule, kt_factor, DT, 60.0, None)
+
+
+def _draw_any(seed, index, variant, kt_rule, kt_factor, dt, horizon, base) -> Case:
+    """The random part of :func:`draw_case` (arguments validated there)."""
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
 
     def logu(lo: float, hi: float) -> float:
         return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
 
-    V = float(rng.uniform(*RANGES["V"][:2]))
-    d = float(rng.uniform(*RANGES["d"][:2]))
+    if base is None:
+        V = float(rng.uniform(*RANGES["V"][:2]))
+        d = float(rng.uniform(*RANGES["d"][:2]))
+        on = {"V": V, "d": d}
+    else:
+        if variant != "derived":
+            raise ValueError(f"variant must be 'derived' with a base; got {variant!r}")
+        V = d = math.nan
+        on = {"base": base}
     eps = logu(*RANGES["eps"][:2])
     alpha = logu(*RANGES["alpha"][:2])
     mu = float(rng.uniform(*RANGES["mu"][:2]))
     lo_f, hi_f = RANGES["fill"][:2]
     lo_w, hi_w = RANGES["frequency"][:2]
-    # random_reference(rng, 1, V=V, d=d, eps=eps, n_terms=3, freq_range=(lo_w, hi_w), fill=(lo_f, hi_f)) without
-    # its validation: the same draws and arithmetic (test_draw_equals_the_public_api_composition)
-    f = rng.uniform(lo_f, hi_f, size=1)
-    amp = rng.normal(size=(3, 1, 3))
-    freq = rng.uniform(lo_w, hi_w, size=(3, 1, 3))
-    phase = rng.uniform(0.0, 2.0 * math.pi, size=(3, 1, 3))
-    offset = 1.0 * rng.normal(size=(3, 1))
-    S = np.sum(np.abs(amp * freq), axis=-1)
-    raw = (math.sqrt(2.0) * np.hypot(S[0], S[1]) + np.array([d]) * S[2]) / np.array([V])
-    ref = SinusoidReference(amp * (f * (1.0 - np.array([eps])) / raw)[None, :, None], freq, phase, offset)
+    if base is None:
+        # random_reference(rng, 1, V=V, d=d, eps=eps, n_terms=3, freq_range=(lo_w, hi_w), fill=(lo_f, hi_f))
+        # without its validation: the same draws and arithmetic (test_draw_equals_the_public_api_composition)
+        f = rng.uniform(lo_f, hi_f, size=1)
+        amp = rng.normal(size=(3, 1, 3))
+        freq = rng.uniform(lo_w, hi_w, size=(3, 1, 3))
+        phase = rng.uniform(0.0, 2.0 * math.pi, size=(3, 1, 3))
+        offset = 1.0 * rng.normal(size=(3, 1))
+        S = np.sum(np.abs(amp * freq), axis=-1)
+        raw = (math.sqrt(2.0) * np.hypot(S[0], S[1]) + np.array([d]) * S[2]) / np.array([V])
+        ref = SinusoidReference(amp * (f * (1.0 - np.array([eps])) / raw)[None, :, None], freq, phase, offset)
+    else:
+        ref = random_reference(rng, 1, eps=eps, n_terms=3, freq_range=(lo_w, hi_w), fill=(lo_f, hi_f), **on)
     r = logu(*RANGES["position_error"][:2])
     phi = float(rng.uniform(0.0, 2.0 * math.pi))
     xe, ye = r * math.cos(phi), r * math.sin(phi)
@@ -447,11 +477,12 @@ def _draw(seed: int, index: int, kt_rule: str, kt_factor: float) -> Case:
     pose0 = (float(s0.x_r[0]) - (c * xe - s * ye), float(s0.y_r[0]) - (s * xe + c * ye), th)
     e = tracking_errors_core(np.array([pose0[0]]), np.array([pose0[1]]), np.array([th]), s0.x_r, s0.y_r, s0.theta_r)
     errors0 = (float(e.x_e[0]), float(e.y_e[0]), float(e.theta_e[0]))
-    kt = kt_factor * _kt(kt_rule, errors0, d, eps, alpha, mu)
+    lever = d if base is None else float(base.kt_lever())
+    kt = kt_factor * _kt(kt_rule, errors0, lever, eps, alpha, mu)
     e1, e2, e3 = ETA_COMBOS[index % len(ETA_COMBOS)]
     return Case(
         index, seed, variant, V, d, eps, alpha, mu, e1, e2, e3, kt_rule, kt_factor, kt, pose0, errors0, ref, dt,
-        horizon,
+        horizon, base=base,
     )  # fmt: skip
 
 
@@ -461,24 +492,31 @@ def _draw(seed: int, index: int, kt_rule: str, kt_factor: float) -> Case:
 def _simulate_batch(
     cases: Sequence[Case], record_every: int | None = None, desc: str = "simulate"
 ) -> tuple[SimResult, list[TrajectoryResult]]:
-    """One simulator call for cases sharing (variant, dt, horizon, engine); the numpy engine also needs one eta
-    combination (the fast kernel takes one per robot)."""
+    """One simulator call for cases sharing (variant, dt, horizon, base, engine); the numpy engine on the paper's
+    robot also needs one eta combination (the fast kernel, and numpy on a base, take one per robot)."""
     c0 = cases[0]
     for c in cases:
-        if (c.variant, c.dt, c.horizon, c.engine) != (c0.variant, c0.dt, c0.horizon, c0.engine):
-            raise ValueError("a batch must share variant, dt, horizon and engine")
-        if c0.engine == "numpy" and c.etas != c0.etas:
-            raise ValueError("a numpy batch must share eta1, eta2, eta3")
+        if _group(c) != _group(c0):
+            raise ValueError(
+                "a batch must share eta1, eta2, eta3 (but on a base or the fast engine), variant, dt, horizon, base "
+                "and engine"
+            )
+    if c0.base is None and c0.engine == "numpy":
+        etas = {"eta1": c0.eta1, "eta2": c0.eta2, "eta3": c0.eta3}
+    else:  # one eta per robot: every eta combination in one simulator call
+        etas = {f"eta{i + 1}": [c.etas[i] for c in cases] for i in range(3)}
     ref = SinusoidReference(
         np.concatenate([c.reference.amplitude for c in cases], axis=1),
         np.concatenate([c.reference.frequency for c in cases], axis=1),
         np.concatenate([c.reference.phase for c in cases], axis=1),
         np.concatenate([c.reference.offset for c in cases], axis=1),
     )
+    on = {"V": np.array([c.V for c in cases]), "d": np.array([c.d for c in cases])} if c0.base is None else {}
     kw = dict(
-        V=np.array([c.V for c in cases]),
-        d=np.array([c.d for c in cases]),
+        **on,
+        base=c0.base,
         kt=np.array([c.kt for c in cases]),
+        **etas,
         variant=c0.variant,
         dt=c0.dt,
         T=c0.horizon,
@@ -490,10 +528,9 @@ def _simulate_batch(
     if c0.engine == "fast":
         from .fastbatch import simulate_batch
 
-        etas = {k: [getattr(c, k) for c in cases] for k in ("eta1", "eta2", "eta3")}
-        sim = simulate_batch(ref, pose0, **etas, **kw, desc=desc)
+        sim = simulate_batch(ref, pose0, **kw, desc=desc)
     else:
-        sim = simulate(ref, pose0, eta1=c0.eta1, eta2=c0.eta2, eta3=c0.eta3, **kw)
+        sim = simulate(ref, pose0, **kw)
     lyap0 = sim.lyapunov[0]
     final = np.abs(sim.final_errors).max(axis=0)
     out = []
@@ -517,17 +554,18 @@ def _simulate_batch(
     return sim, out
 
 
+def _group(c: Case) -> tuple:
+    """Cases with the same key share one simulator call (on a base or the fast engine, different etas do too)."""
+    return (c.etas if c.base is None and c.engine == "numpy" else None, c.variant, c.dt, c.horizon, c.base, c.engine)
+
+
 def _run_cases(cases: Sequence[Case], desc: str) -> list[Case]:
-    """Simulate cases (the fast engine: all in one call; numpy: batches per eta combination); input order kept."""
+    """Simulate cases grouped by eta combination in batches; return them with results, in input order."""
     groups: dict[tuple, list[int]] = {}
     for pos, c in enumerate(cases):
-        key = (c.variant, c.dt, c.horizon, c.engine) + (() if c.engine == "fast" else c.etas)
-        groups.setdefault(key, []).append(pos)
-    batches = [
-        idx[i : i + (len(idx) if key[3] == "fast" else _BATCH)]
-        for key, idx in groups.items()
-        for i in range(0, len(idx), len(idx) if key[3] == "fast" else _BATCH)
-    ]
+        groups.setdefault(_group(c), []).append(pos)
+    size = {key: (len(idx) if key[-1] == "fast" else _BATCH) for key, idx in groups.items()}  # fast: one call
+    batches = [idx[i : i + size[key]] for key, idx in groups.items() for i in range(0, len(idx), size[key])]
     done: list[Case | None] = [None] * len(cases)
     for batch in progress(batches, total=len(batches), desc=desc) if len(batches) > 1 else batches:
         _, results = _simulate_batch([cases[p] for p in batch], desc=desc)
@@ -574,6 +612,8 @@ class Campaign:
         The trajectories of this chunk in index order, each with its ``result``.
     seconds : float
         Wall time (not part of the JSON, which stays byte-identical for a seed).
+    base : OmniBase or None
+        The wheel layout of every trajectory (None: the paper's robot, V and d drawn per trajectory).
     """
 
     samples: int
@@ -587,6 +627,7 @@ class Campaign:
     chunks: int
     cases: tuple[Case, ...]
     seconds: float = field(default=0.0, compare=False)
+    base: OmniBase | None = None
 
     @property
     def engine(self) -> str:
@@ -654,7 +695,7 @@ class Campaign:
             "max_time_to_tol": None if np.all(np.isnan(ttol)) else float(np.nanmax(ttol)),
             "worst": worst["load"],
             "worst_cases": worst,
-        }
+        } | ({} if self.base is None else {"base": self.base.to_dict()})
 
     def to_json(self) -> str:
         """:meth:`to_dict` as JSON text (deterministic for a seed)."""
@@ -662,6 +703,8 @@ class Campaign:
 
     def size_note(self) -> str:
         """The campaign's size and horizon next to the full-mode ones (:func:`omniproof.util.config.size_note`)."""
+        if self.base is not None:
+            return config.size_note((LAYOUT_SAMPLES, self.samples), (LAYOUT_HORIZON, self.horizon))
         return config.size_note((SAMPLES, self.samples), (HORIZON, self.horizon))
 
     def summary_lines(self) -> list[str]:
@@ -672,8 +715,9 @@ class Campaign:
 def summary_lines(d: dict[str, Any]) -> list[str]:
     """The rounded summary of a campaign summary dict (:meth:`Campaign.to_dict`, or merged chunk summaries)."""
     part = f" (chunk {d['chunk']} of {d['chunks']}: {d['trajectories']} trajectories)" if d["chunks"] > 1 else ""
+    on = "" if d.get("base") is None else f" on the {d['base']['name']} base"
     return [
-        f"Monte Carlo, variant {d['variant']}: {d['samples']} trajectories{part}, seed {d['seed']}, "
+        f"Monte Carlo{on}, variant {d['variant']}: {d['samples']} trajectories{part}, seed {d['seed']}, "
         f"horizon {d['horizon']:g} s, dt {d['dt']:g} s, k_t = {d['kt_factor']:g} x {d['kt_rule']}",
         f"(a) wheel limit |v_iw| <= V (load <= 1 + {LOAD_TOL:g}): {d['violations']} violations; "
         f"max load {d['max_load']:.6f}",
@@ -696,13 +740,15 @@ def run_chunk(
     dt: float = DT,
     kt_rule: str = "closed-form",
     kt_factor: float = 1.0,
+    base: OmniBase | None = None,
     engine: str = "fast",
 ) -> Campaign:
     """Run chunk ``chunk`` (0-based) of ``n_chunks`` of the campaign: trajectories
     ``chunk * samples // n_chunks`` to ``(chunk + 1) * samples // n_chunks - 1``.
 
     Defaults: :func:`default_samples`, :func:`default_horizon` (fast mode aware).  Chunks run in any
-    process and :func:`merge` to the unchunked campaign exactly.
+    process and :func:`merge` to the unchunked campaign exactly.  ``base``: every trajectory on that wheel
+    layout (:func:`draw_case`).
     """
     samples = default_samples() if samples is None else _check_int("samples", samples, 1)
     horizon = default_horizon() if horizon is None else horizon
@@ -717,15 +763,20 @@ def run_chunk(
     variant = check_choice("variant", variant, VARIANTS)
     kt_rule = check_choice("kt_rule", kt_rule, KT_RULES)
     kt_factor = check_positive("kt_factor", kt_factor)
+    if base is not None and not isinstance(base, OmniBase):
+        raise ValueError(f"base must be an OmniBase or None; got {base!r}")
     t0 = time.perf_counter()
     lo, hi = chunk * samples // n_chunks, (chunk + 1) * samples // n_chunks
     engine = check_choice("engine", engine, ENGINES)
     kw = dict(variant=variant, kt_rule=kt_rule, kt_factor=kt_factor, dt=dt, horizon=horizon, engine=engine)
+    if base is not None:
+        kw["base"] = base
     cases = [draw_case(seed, i, **kw) for i in range(lo, hi)]
-    done = _run_cases(cases, desc=f"montecarlo {variant}")
+    done = _run_cases(cases, desc=f"montecarlo {variant}" + ("" if base is None else f" {base.name}"))
     return Campaign(
-        samples, seed, variant, kt_rule, kt_factor, horizon, dt, chunk, n_chunks, tuple(done), time.perf_counter() - t0
-    )
+        samples, seed, variant, kt_rule, kt_factor, horizon, dt, chunk, n_chunks, tuple(done), time.perf_counter() - t0,
+        base=base,
+    )  # fmt: skip
 
 
 def run_campaign(
@@ -737,12 +788,13 @@ def run_campaign(
     dt: float = DT,
     kt_rule: str = "closed-form",
     kt_factor: float = 1.0,
+    base: OmniBase | None = None,
     engine: str = "fast",
 ) -> Campaign:
     """The whole campaign (chunk 0 of 1); see :func:`run_chunk`."""
     return run_chunk(
         seed, 0, 1, samples=samples, variant=variant, horizon=horizon, dt=dt, kt_rule=kt_rule, kt_factor=kt_factor,
-        engine=engine,
+        base=base, engine=engine,
     )  # fmt: skip
 
 
@@ -752,9 +804,9 @@ def merge(parts: Iterable[Campaign]) -> Campaign:
     if not parts:
         raise ValueError("parts must contain at least one chunk")
     p0 = parts[0]
-    key = (p0.samples, p0.seed, p0.variant, p0.kt_rule, p0.kt_factor, p0.horizon, p0.dt, p0.chunks)
+    key = (p0.samples, p0.seed, p0.variant, p0.kt_rule, p0.kt_factor, p0.horizon, p0.dt, p0.chunks, p0.base)
     for p in parts:
-        if (p.samples, p.seed, p.variant, p.kt_rule, p.kt_factor, p.horizon, p.dt, p.chunks) != key:
+        if (p.samples, p.seed, p.variant, p.kt_rule, p.kt_factor, p.horizon, p.dt, p.chunks, p.base) != key:
             raise ValueError(
                 "parts must come from one campaign (same samples, seed, variant, k_t, horizon, dt, chunks)"
             )
