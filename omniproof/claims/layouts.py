@@ -373,12 +373,14 @@ def _mc_inside(name: str) -> Outcome:
     c = campaign(name)
     worst = c.worst("load")
     w = witness(worst, "load")
-    reproduces = w.load == worst.result.max_load
+    # the campaign runs on the fast kernel, the witness through omniproof.control (numpy): equal to rounding
+    gap = abs(w.load - worst.result.max_load)
+    reproduces = gap <= 1e-12 * max(1.0, abs(worst.result.max_load))
     ok = c.violations == 0
     ev = (
         f"{name}: {c.samples} trajectories, every RK4 step: {c.violations} with load > 1 + {LOAD_TOL:g}; max load "
         f"{worst.result.max_load:.9f}; the worst case replays (through omniproof.control at t = {w.t:.2f} s: load "
-        f"{w.load:.9f}, the same bits: {reproduces})"
+        f"{w.load:.9f}, equal to rounding, |difference| {gap:.1e} <= 1e-12: {reproduces})"
     )
     cex = None
     if not ok:
