@@ -319,8 +319,9 @@ def _law_lane(W, g, cst, wgt, rb, c1, c2, cw, c3, printed, first, flat):
 
 
 # --- a wheel layout (OmniBase): the construction of Sec. 3.2 on P = {u : |a_i . u| <= V_i} by ray casting -----
-#: Wheels a lane's base may have (rows beyond the base's are zero, which no ray, load or wheel speed sees).
-NWMAX = 8
+#: Wheels a lane's base may have (rows beyond the base's are zero, which no ray, load or wheel speed sees); every
+#: preset layout has at most 5; a base with more runs on numpy (engine.simulate says so).
+NWMAX = 5
 
 
 @_inl
