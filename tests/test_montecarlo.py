@@ -232,3 +232,24 @@ def test_draw_equals_the_public_api_composition():
             assert np.array_equal(getattr(ref, name), getattr(c.reference, name)), (i, name)
         e = initial_errors(ref, c.pose0)
         assert c.errors0 == (float(e.x_e[0]), float(e.y_e[0]), float(e.theta_e[0]))
+
+
+def test_base_draw_equals_the_public_api_composition():
+    """On a wheel layout too, draw_case's inlined drawing gives bit for bit what random_reference(base=...) and
+    kt_closed_form with the base's lever D (OmniBase.kt_lever) give."""
+    from omniproof.model.base import PRESETS
+    from omniproof.model.references import random_reference
+
+    for name in ("kiwi", "irregular"):
+        base = PRESETS[name]
+        for i in range(20):
+            c = mc.draw_case(2026, i, base=base)
+            rng = np.random.default_rng(np.random.SeedSequence(2026, spawn_key=(i,)))
+            for _ in range(3):  # eps, alpha, mu
+                rng.uniform()
+            ref = random_reference(rng, 1, base=base, eps=c.eps, n_terms=3, freq_range=(0.05, 1.0), fill=(0.1, 0.99))
+            for field in ("amplitude", "frequency", "phase", "offset"):
+                assert np.array_equal(getattr(ref, field), getattr(c.reference, field)), (name, i, field)
+            e = c.errors0
+            D = float(base.kt_lever())
+            assert c.kt == kt_closed_form(*e, d=D, eps=c.eps, alpha=c.alpha, mu=c.mu), (name, i)

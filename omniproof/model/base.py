@@ -335,8 +335,7 @@ class OmniBase:
         reference in P), so eq. (13) and its closed form hold with ``d`` replaced by ``D``.  On
         :meth:`mecanum` ``rho_w = d/V``, ``h_x = h_y = V``: ``D = d``.
         """
-        hx, hy, _ = self.extent()
-        return _canon(self.omega_load() * max(hx, hy, key=_float))
+        return _kt_lever(self)
 
     # ------------------------------------------------------------------------------------ serialisation
 
@@ -434,6 +433,13 @@ def _exact_limits(limits: Any, n: int) -> list[sp.Expr]:
             raise ValueError(f"limits[{i}] must be finite and > 0 (allowed range: 0 < V_i < inf); got {v!r}")
         out.append(e)
     return out
+
+
+@functools.lru_cache(maxsize=64)
+def _kt_lever(base: OmniBase) -> sp.Expr:
+    """:meth:`OmniBase.kt_lever`, computed once per base (a Monte Carlo draw asks it per trajectory)."""
+    hx, hy, _ = base.extent()
+    return _canon(base.omega_load() * max(hx, hy, key=_float))
 
 
 @functools.lru_cache(maxsize=64)
