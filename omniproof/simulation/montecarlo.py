@@ -453,12 +453,10 @@ def _draw_any(seed, index, variant, kt_rule, kt_factor, dt, horizon, base) -> Ca
     if base is None:
         V = float(rng.uniform(*RANGES["V"][:2]))
         d = float(rng.uniform(*RANGES["d"][:2]))
-        on = {"V": V, "d": d}
     else:
         if variant != "derived":
             raise ValueError(f"variant must be 'derived' with a base; got {variant!r}")
         V = d = math.nan
-        on = {"base": base}
     eps = logu(*RANGES["eps"][:2])
     alpha = logu(*RANGES["alpha"][:2])
     mu = float(rng.uniform(*RANGES["mu"][:2]))
