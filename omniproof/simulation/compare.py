@@ -46,8 +46,9 @@ from ..model.gains import kt_closed_form
 from ..model.references import SinusoidReference
 from ..util import config
 from ..util.validate import check_choice, check_int, check_positive
+from .engine import ENGINE_CHOICES, simulate_sampled
 from .montecarlo import Case
-from .sampled import CONV_TOL, LOAD_TOL, SampledResult, default_substeps, simulate_sampled
+from .sampled import CONV_TOL, LOAD_TOL, SampledResult, default_substeps
 from .scenarios import SCENARIOS, rebuild_case, scenario_cases
 
 __all__ = [
@@ -162,7 +163,9 @@ class Row:
     :data:`TIMING_CALLS` calls on one robot; for nmpc the mean over every solve of the run),
     ``seconds_per_step_batch`` the batch run's law time divided by samples and robots.  ``worst`` holds
     the replay spec and metrics of the worst run; ``part`` which study the row belongs to; ``extra``
-    the nmpc solve times (``solve_median``, ``solve_p95``), settings and failures.
+    the nmpc solve times (``solve_median``, ``solve_p95``), settings and failures; ``engine`` the simulator
+    that ran it (``"fast"``: the compiled kernel, whose ``seconds_per_step_batch`` is nan since the law is not
+    timed apart there; ``"numpy"``) and ``engine_note`` why numpy ran under ``engine="auto"``.
     """
 
     law: str
@@ -198,6 +201,8 @@ class Row:
     seconds_per_step_batch: float = math.nan
     part: str = "main"
     extra: dict[str, Any] = field(default_factory=dict)
+    engine: str = "numpy"
+    engine_note: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict: the issue's keys first; non-finite numbers as ``null`` (module docstring)."""
@@ -240,6 +245,8 @@ class Row:
                 "seconds_per_step_batch": _json(self.seconds_per_step_batch),
                 "wall_seconds": self.wall_seconds,
                 "part": self.part,
+                "engine": self.engine,
+                "engine_note": self.engine_note,
                 "worst": self.worst,
             }
         )
@@ -319,7 +326,9 @@ def _time_one_robot(law_name: str, case: Case, gain, base: str, period: float) -
     return float(np.median(times))
 
 
-def _simulate(law_name, cases, gains, *, period, noise, lag, seed, base, substeps, desc, record_every=None):
+def _simulate(
+    law_name, cases, gains, *, period, noise, lag, seed, base, substeps, desc, record_every=None, engine="auto"
+):
     limit = limit_for(cases, base)
     ref = _batch_reference(cases)
     law = _make_law(law_name, cases, gains, limit, ref, period, base)
@@ -329,7 +338,7 @@ def _simulate(law_name, cases, gains, *, period, noise, lag, seed, base, substep
     n_samples = int(round(T / period))
     res = simulate_sampled(
         ref, pose0, law, kt=kt, h=period, T=T, substeps=substeps, noise=noise, lag=lag, seed=seed,
-        noise_keys=[c.index for c in cases], record_every=record_every or n_samples, desc=desc,
+        noise_keys=[c.index for c in cases], record_every=record_every or n_samples, desc=desc, engine=engine,
     )  # fmt: skip
     return res, law
 
@@ -350,6 +359,7 @@ def run_rows(
     nmpc_samples: int | None = None,
     substeps: int | None = None,
     progress_desc: str | None = None,
+    engine: str = "auto",
 ) -> list[Row]:
     """Run ``laws`` on ``scenario`` at control period ``period``; one :class:`Row` per law (and per gain).
 
@@ -373,6 +383,11 @@ def run_rows(
         RK4 substeps per period (default: substep <= 1 ms).
     progress_desc : str, optional
         Prefix of the progress bars (shown on a terminal only).
+    engine : {"auto", "fast", "numpy"}
+        The simulator (:func:`omniproof.simulation.engine.simulate_sampled`): ``"auto"`` runs ``derived`` and
+        ``printed`` on the compiled zero-order-hold kernel (without a motor lag) and the other laws on numpy;
+        each row says which (``engine``, ``engine_note``).  The rows agree to rounding
+        (``tests/test_fastzoh.py``).
     """
     scenario = check_choice("scenario", scenario, SCENARIOS)
     laws = [check_choice("laws", law, LAWS) for law in laws]
@@ -381,6 +396,7 @@ def run_rows(
     base = check_choice("base", base, BASES)
     seed = check_int("seed", seed, 0)
     period = check_positive("period", period)
+    engine = check_choice("engine", engine, ENGINE_CHOICES)
     if cases is None:
         cases = scenario_cases(scenario, samples=samples, seed=seed, horizon=horizon)
     cases = list(cases)
@@ -403,8 +419,9 @@ def run_rows(
         desc = f"{progress_desc or scenario} {law}"
         t0 = time.perf_counter()
         res, law_obj = _simulate(
-            law, batch, per_robot, period=period, noise=noise, lag=lag, seed=seed, base=base, substeps=sub, desc=desc
-        )
+            law, batch, per_robot, period=period, noise=noise, lag=lag, seed=seed, base=base, substeps=sub, desc=desc,
+            engine=engine,
+        )  # fmt: skip
         wall = time.perf_counter() - t0
         n_case = len(batch) // len(gl)
         if law == "nmpc":
@@ -474,6 +491,8 @@ def run_rows(
                     wall_seconds=wall / len(gl),
                     worst={"spec": spec, "metrics": _metrics(res, w)},
                     extra=extra,
+                    engine=res.engine,
+                    engine_note=res.engine_note,
                 )
             )
     return rows

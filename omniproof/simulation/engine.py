@@ -13,6 +13,14 @@ simulator, the reference implementation) plus ``engine``:
 * ``"numpy"``: the numpy path.
 
 Both compute the same trajectories and per-step statistics to rounding (``tests/test_fastbatch.py``).
+
+:func:`simulate_sampled` does the same for the zero-order-hold simulator
+(:func:`omniproof.simulation.sampled.simulate_sampled`, the numpy reference): under ``"auto"`` the
+compiled kernel (:func:`omniproof.simulation.fastzoh.simulate_sampled_fast`) when it can run the law (the
+construction (15), derived or printed, on the paper's robot or an :class:`~omniproof.OmniBase` of at most
+:data:`~omniproof.simulation.fastbatch.NWMAX` wheels, shipped etas, a SinusoidReference, no motor lag;
+pose noise is supported), else numpy with ``SampledResult.engine_note`` saying why
+(``tests/test_fastzoh.py`` pins the two paths case by case).
 """
 
 from __future__ import annotations
@@ -23,7 +31,7 @@ from ..util.validate import check_choice
 from .closed_loop import SimResult
 from .closed_loop import simulate as simulate_numpy
 
-__all__ = ["ENGINE_CHOICES", "fallback_reason", "simulate"]
+__all__ = ["ENGINE_CHOICES", "fallback_reason", "simulate", "simulate_sampled"]
 
 #: Values of ``engine``.
 ENGINE_CHOICES = ("auto", "fast", "numpy")
@@ -59,3 +67,27 @@ def simulate(reference, pose0, *, engine: str = "auto", **kw) -> SimResult:
     if engine == "fast":
         raise ValueError(f"engine 'fast' cannot run this: {reason}")
     return replace(simulate_numpy(reference, pose0, **kw), engine_note=f"numpy path: {reason}")
+
+
+def simulate_sampled(reference, pose0, law, *, engine: str = "auto", **kw):
+    """:func:`omniproof.simulation.sampled.simulate_sampled` on the engine chosen by ``engine`` (module docstring).
+
+    Returns
+    -------
+    omniproof.simulation.sampled.SampledResult
+        ``engine`` is ``"fast"`` or ``"numpy"``; ``engine_note`` holds the reason for a fallback under
+        ``engine="auto"`` (None otherwise).
+    """
+    from .sampled import simulate_sampled as sampled_numpy
+
+    engine = check_choice("engine", engine, ENGINE_CHOICES)
+    if engine == "numpy":
+        return sampled_numpy(reference, pose0, law, **kw)
+    from .fastzoh import fast_zoh_reason, simulate_sampled_fast
+
+    reason = fast_zoh_reason(reference, law, lag=kw.get("lag", 0.0))
+    if reason is None:
+        return simulate_sampled_fast(reference, pose0, law, **kw)
+    if engine == "fast":
+        raise ValueError(f"engine 'fast' cannot run this: {reason}")
+    return replace(sampled_numpy(reference, pose0, law, **kw), engine_note=f"numpy path: {reason}")

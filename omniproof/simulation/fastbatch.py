@@ -52,7 +52,7 @@ from ..util.validate import check_choice, check_positive
 from .closed_loop import SimResult, _check_pose0, _check_record_every, _check_steps, _n_robots, _require_reference
 from .fastsim import ETA_CODES, SMALL, _cos_m1, _em1_small, _eta_libm, _reanchor, _sgn, _sin_q, _tanh_small
 
-__all__ = ["G", "KMAX", "NWMAX", "RESEED", "REC_FIELDS", "TRIG", "fast_etas", "simulate_batch", "warm_up"]
+__all__ = ["G", "KMAX", "NWMAX", "RESEED", "REC_FIELDS", "TRIG", "base_rows", "fast_etas", "simulate_batch", "warm_up"]
 
 #: Robots per group (SIMD lanes).
 G = 16
@@ -682,6 +682,20 @@ def _kernel(WS, h, n0, n1, n_steps, codes, printed, tol, rec, out, lanes,
 # --- Python API -------------------------------------------------------------------------------------------
 
 
+def base_rows(base) -> np.ndarray:
+    """The kernel's rows of a wheel layout, shape ``(NWMAX, 8)``: ``a_i`` (3), ``V_i``, ``1/|a_ik|`` (0 where
+    ``a_ik = 0``); rows past the base's wheels are zero with ``V_i = 1`` (no ray, no load).  Zeros for None."""
+    BP = np.zeros((NWMAX, 8))
+    if base is not None:
+        nw = base.n_wheels
+        BP[:nw, 0:3] = np.asarray(base.matrix, dtype=float)
+        BP[:, 3] = 1.0  # rows past the base's: zero rows, no ray, no load
+        BP[:nw, 3] = np.asarray(base.limits, dtype=float)
+        mag = np.abs(BP[:nw, 0:3])
+        BP[:nw, 4:7] = np.divide(1.0, mag, out=np.zeros_like(mag), where=mag != 0)
+    return BP
+
+
 def _slot_names(n: int, eta, eta1, eta2, eta3) -> list[np.ndarray] | str:
     """Per-robot eta names of the three slots, or the reason the kernel cannot run them (a custom eta)."""
     out = []
@@ -818,14 +832,7 @@ def simulate_batch(
         n = _n_robots(reference, p0, kt_in)
         Vv, dv = np.full(n, np.nan), np.full(n, np.nan)
     ktv = np.ascontiguousarray(per_robot("kt", kt_in, n), dtype=float)
-    BP = np.zeros((NWMAX, 8))
-    if base is not None:
-        nw = base.n_wheels
-        BP[:nw, 0:3] = np.asarray(base.matrix, dtype=float)
-        BP[:, 3] = 1.0  # rows past the base's: zero rows, no ray, no load
-        BP[:nw, 3] = np.asarray(base.limits, dtype=float)
-        mag = np.abs(BP[:nw, 0:3])
-        BP[:nw, 4:7] = np.divide(1.0, mag, out=np.zeros_like(mag), where=mag != 0)
+    BP = base_rows(base)
     dt = check_positive("dt", dt)
     T = check_positive("T", T)
     tol = check_positive("tol", tol)

@@ -109,6 +109,12 @@ class SampledResult:
     h, delta, T, noise, lag, tol : float
         Control period, RK4 substep, horizon, noise sigma, motor time constant (0: none), tolerance.
     substeps, n_samples : int
+    engine : str
+        ``"numpy"`` (this module) or ``"fast"`` (the compiled kernel,
+        :func:`omniproof.simulation.fastzoh.simulate_sampled_fast`, where ``law_seconds`` is nan: the law runs
+        inside the kernel and is not timed apart from the plant).
+    engine_note : str or None
+        Why :func:`omniproof.simulation.engine.simulate_sampled` ran numpy under ``engine="auto"``.
     """
 
     law: str
@@ -138,6 +144,8 @@ class SampledResult:
     tol: float
     substeps: int
     n_samples: int
+    engine: str = "numpy"
+    engine_note: str | None = None
 
     @property
     def n_robots(self) -> int:
@@ -184,6 +192,67 @@ class _Noise:
         out = self.block[self.pos][:, self.inverse]
         self.pos += 1
         return self.sigma * out
+
+
+def _checked(reference, pose0, law, kt, h, T, substeps, noise, lag, tol, seed, record_every, noise_keys):
+    """The validated arguments of :func:`simulate_sampled` (shared with the fast kernel,
+    :func:`omniproof.simulation.fastzoh.simulate_sampled_fast`, so that both refuse the same input the same way)."""
+    if not isinstance(reference, SinusoidReference):
+        raise ValueError(f"reference must be a SinusoidReference; got {type(reference).__name__}")
+    limit = getattr(law, "limit", None)
+    if not isinstance(limit, WheelLimit) or not callable(law):
+        raise ValueError("law must be a callable with a WheelLimit 'limit' (see omniproof.model.baselines.Law)")
+    p0 = _pose0(pose0, reference.n_robots)
+    kt_arr = np.atleast_1d(check_finite_array("kt", kt)).astype(float)
+    sizes = {reference.n_robots, p0.shape[0], limit.n_robots, kt_arr.size} - {1}
+    if len(sizes) > 1:
+        raise ValueError(
+            "reference, pose0, the law's wheel limit and kt must agree on the number of robots N (or be shared); "
+            f"got {reference.n_robots}, {p0.shape[0]}, {limit.n_robots}, {kt_arr.size}"
+        )
+    n = sizes.pop() if sizes else 1
+    if np.any(kt_arr <= 0):
+        raise ValueError(f"kt must be > 0 (allowed range: 0 < kt < inf); got {float(kt_arr[kt_arr <= 0][0])!r}")
+    kt_arr = np.broadcast_to(kt_arr, (n,))
+    h = check_positive("h", h)
+    T = check_positive("T", T)
+    ratio = T / h
+    n_samples = int(round(ratio))
+    if n_samples < 1 or abs(ratio - n_samples) > 1e-9 * max(1.0, ratio):
+        raise ValueError(f"T/h must be a positive integer number of control periods; got T = {T!r}, h = {h!r}")
+    substeps = default_substeps(h) if substeps is None else check_int("substeps", substeps, 1)
+    delta = h / substeps
+    noise = float(noise)
+    if not (math.isfinite(noise) and noise >= 0):
+        raise ValueError(f"noise must be finite and >= 0 (allowed range: 0 <= noise < inf); got {noise!r}")
+    lag = float(lag)
+    if not (math.isfinite(lag) and lag >= 0):
+        raise ValueError(f"lag must be finite and >= 0 (allowed range: 0 <= lag < inf); got {lag!r}")
+    if 0 < lag < delta:
+        raise ValueError(
+            f"lag must be 0 or at least the RK4 substep h/substeps = {delta:g} s (else RK4 cannot resolve it); "
+            f"got {lag!r}"
+        )
+    tol = check_positive("tol", tol)
+    seed = check_int("seed", seed, 0)
+    record_every = 1 if record_every is None else check_int("record_every", record_every, 1)
+    keys = np.arange(n) if noise_keys is None else np.broadcast_to(np.asarray(noise_keys, dtype=np.int64), (n,))
+    return (reference, p0, law, limit, kt_arr, n, h, T, n_samples, substeps, delta) + (
+        noise,
+        lag,
+        tol,
+        seed,
+        record_every,
+        keys,
+    )
+
+
+def _untrackable(j: int, t_k: float, load: float) -> ValueError:
+    """The error for a reference that breaks eq. (5) under the law's wheel limit at sample time ``t_k``."""
+    return ValueError(
+        f"the reference of robot {j} is not trackable under the wheel limit at t = {t_k:.6g}: "
+        f"reference load {load:.6g} >= 1 (eq. 5 needs < 1)"
+    )
 
 
 def simulate_sampled(
@@ -237,46 +306,9 @@ def simulate_sampled(
     -------
     SampledResult
     """
-    if not isinstance(reference, SinusoidReference):
-        raise ValueError(f"reference must be a SinusoidReference; got {type(reference).__name__}")
-    limit = getattr(law, "limit", None)
-    if not isinstance(limit, WheelLimit) or not callable(law):
-        raise ValueError("law must be a callable with a WheelLimit 'limit' (see omniproof.model.baselines.Law)")
-    p0 = _pose0(pose0, reference.n_robots)
-    kt_arr = np.atleast_1d(check_finite_array("kt", kt)).astype(float)
-    sizes = {reference.n_robots, p0.shape[0], limit.n_robots, kt_arr.size} - {1}
-    if len(sizes) > 1:
-        raise ValueError(
-            "reference, pose0, the law's wheel limit and kt must agree on the number of robots N (or be shared); "
-            f"got {reference.n_robots}, {p0.shape[0]}, {limit.n_robots}, {kt_arr.size}"
-        )
-    n = sizes.pop() if sizes else 1
-    if np.any(kt_arr <= 0):
-        raise ValueError(f"kt must be > 0 (allowed range: 0 < kt < inf); got {float(kt_arr[kt_arr <= 0][0])!r}")
-    kt_arr = np.broadcast_to(kt_arr, (n,))
-    h = check_positive("h", h)
-    T = check_positive("T", T)
-    ratio = T / h
-    n_samples = int(round(ratio))
-    if n_samples < 1 or abs(ratio - n_samples) > 1e-9 * max(1.0, ratio):
-        raise ValueError(f"T/h must be a positive integer number of control periods; got T = {T!r}, h = {h!r}")
-    substeps = default_substeps(h) if substeps is None else check_int("substeps", substeps, 1)
-    delta = h / substeps
-    noise = float(noise)
-    if not (math.isfinite(noise) and noise >= 0):
-        raise ValueError(f"noise must be finite and >= 0 (allowed range: 0 <= noise < inf); got {noise!r}")
-    lag = float(lag)
-    if not (math.isfinite(lag) and lag >= 0):
-        raise ValueError(f"lag must be finite and >= 0 (allowed range: 0 <= lag < inf); got {lag!r}")
-    if 0 < lag < delta:
-        raise ValueError(
-            f"lag must be 0 or at least the RK4 substep h/substeps = {delta:g} s (else RK4 cannot resolve it); "
-            f"got {lag!r}"
-        )
-    tol = check_positive("tol", tol)
-    seed = check_int("seed", seed, 0)
-    record_every = 1 if record_every is None else check_int("record_every", record_every, 1)
-    keys = np.arange(n) if noise_keys is None else np.broadcast_to(np.asarray(noise_keys, dtype=np.int64), (n,))
+    args = _checked(reference, pose0, law, kt, h, T, substeps, noise, lag, tol, seed, record_every, noise_keys)
+    reference, p0, law, limit, kt_arr, n, h, T, n_samples, substeps, delta = args[:11]
+    noise, lag, tol, seed, record_every, keys = args[11:]
     noise_src = _Noise(noise, seed, keys) if noise > 0 else None
 
     pose = np.array(np.broadcast_to(p0.T, (3, n)), dtype=float)
@@ -323,10 +355,7 @@ def simulate_sampled(
         ref_load = limit.load(ref_u)
         if np.any(ref_load >= 1.0):
             j = int(np.argmax(ref_load))
-            raise ValueError(
-                f"the reference of robot {j} is not trackable under the wheel limit at t = {t_k:.6g}: "
-                f"reference load {ref_load[j]:.6g} >= 1 (eq. 5 needs < 1)"
-            )
+            raise _untrackable(j, t_k, float(ref_load[j]))
         if noise_src is not None:
             mp = pose + noise_src.draw()
             mx, my, mt = _errors(mp[0], mp[1], mp[2], r.x_r, r.y_r, r.theta_r)
