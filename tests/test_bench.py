@@ -118,3 +118,18 @@ def test_bench_proofs_rejects_bad_repeat(capsys):
 
     assert main(["bench", "--proofs", "--repeat", "0"]) == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_bench_zoh_prints_both_paths_and_their_agreement(capsys):
+    """bench --zoh: the compare Monte Carlo cases under (15) held every 50 ms, numpy and the kernel side by side."""
+    assert main(["bench", "--zoh", "--samples", "3", "--period", "0.05", "--variant", "printed", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["samples"] == 3 and out["period"] == 0.05 and out["variant"] == "printed"
+    for name in ("plain", "fast"):
+        f = out[name]
+        assert f["runs"] == 3 and f["substeps"] == 50 and f["samples_per_run"] == round(out["horizon"] / 0.05)
+        assert math.isclose(f["robot_samples_per_second"], f["runs_per_second"] * f["samples_per_run"], rel_tol=1e-9)
+    assert math.isclose(out["ratio"], out["fast"]["runs_per_second"] / out["plain"]["runs_per_second"])
+    assert out["max_relative_difference"] < 1e-9  # the two paths agree (tests/test_fastzoh.py pins them)
+    assert main(["bench", "--zoh", "--refine", "2"]) == 2
+    assert "--refine applies to the simulation benchmark only, not to --zoh" in capsys.readouterr().err

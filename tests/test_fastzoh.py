@@ -1,11 +1,12 @@
 """The compiled zero-order-hold kernel against the numpy sampled simulator, case by case; engine selection.
 
 Tolerance: both paths do the same arithmetic in the same order (the numpy simulator's own reference arrays,
-the same RK4 hold, the same statistics); only the elementary functions differ (libm's cos, sin, tanh, exp
-in the kernel, numpy's in the reference), by at most an ulp, and the closed loop does not amplify that
-(measured: at most 2e-16 relative on every statistic).  RTOL = 1e-9 leaves room for another machine's libm
-and is far below any digit a table prints (3-4 significant digits).  Counts (samples over the limit, V
-increases, converged, diverged) and ``time_to_tol`` (a substep index) must be equal.
+the same RK4 hold formulas, the same statistics); only the elementary functions differ (libm's cos, sin,
+tanh, exp in the kernel, numpy's in the reference; the kernel's heading within a hold by angle addition), by
+an ulp or a few, and the contracting closed loop does not amplify that (measured: loads equal, IAE 4e-15,
+final errors 1.2e-13 relative).  RTOL = 1e-9 leaves room for another machine's libm and is far below any
+digit a table prints (3-4 significant digits); errors near 0 also get an absolute 1e-14 (m, rad).  Counts
+(samples over the limit, V increases, converged, diverged) and ``time_to_tol`` (a substep index) must be equal.
 """
 
 from __future__ import annotations
@@ -38,7 +39,7 @@ def assert_same_runs(a, b):
     """Every per-robot statistic and record of two SampledResults agrees (module docstring)."""
     assert a.engine == "numpy" and b.engine == "fast"
     for f in FLOATS:
-        np.testing.assert_allclose(getattr(b, f), getattr(a, f), rtol=RTOL, atol=0, err_msg=f)
+        np.testing.assert_allclose(getattr(b, f), getattr(a, f), rtol=RTOL, atol=1e-14, err_msg=f)
     np.testing.assert_allclose(b.max_lyapunov_increase_rel, a.max_lyapunov_increase_rel, rtol=RTOL, atol=LYAP_ATOL)
     for f in EXACT:
         np.testing.assert_array_equal(getattr(b, f), getattr(a, f), err_msg=f)

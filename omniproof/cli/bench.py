@@ -13,16 +13,18 @@ import json
 from ..proofs.bench import run_proof_bench
 from ..simulation.bench import PLAIN_DT, format_bench, run_bench
 from ..simulation.bench_campaign import run_campaign_bench
+from ..simulation.bench_zoh import run_zoh_bench
 from .modes import ModeOptions
 
 __all__ = ["add_cli", "GLOSSARY", "verify_obligations"]
 
-_SIMULATION, _PROOFS, _CAMPAIGN = "the simulation benchmark", "--proofs", "--campaign"
+_SIMULATION, _PROOFS, _CAMPAIGN, _ZOH = "the simulation benchmark", "--proofs", "--campaign", "--zoh"
 _OPTIONS = ModeOptions("bench")
 #: The library's defaults, shown in the help and used when an option is not given (one source).
 _SIM = {k: v.default for k, v in inspect.signature(run_bench).parameters.items()}
 _PRF = {k: v.default for k, v in inspect.signature(run_proof_bench).parameters.items()}
 _CMP = {k: v.default for k, v in inspect.signature(run_campaign_bench).parameters.items()}
+_ZH = {k: v.default for k, v in inspect.signature(run_zoh_bench).parameters.items()}
 
 _DESCRIPTION = (
     "Time the Sec. 4 simulation (N robots with random initial poses tracking the Sec. 4 reference under "
@@ -73,6 +75,12 @@ GLOSSARY = (
     "each, their ratio (fast over plain), and the largest difference between the two in any reported\n"
     "campaign statistic and in any per-trajectory statistic.\n"
     "\n"
+    "--zoh: the zero-order-hold simulation of 'omniproof compare --scenario montecarlo' (same draws for the\n"
+    "same --seed and --samples; law (15) computed every --period and held, RK4 substeps of at most 1 ms)\n"
+    "by the numpy simulator (omniproof.simulation.sampled) and by the compiled kernel\n"
+    "(omniproof.simulation.fastzoh) in one run: runs, robot-samples (control steps) and robot-substeps per\n"
+    "second for each, their ratio, and the largest relative difference in any per-run statistic.\n"
+    "\n"
     "exit codes: 0 done, 2 bad input, 130 interrupted"
 )
 
@@ -92,8 +100,15 @@ def verify_obligations(ids: list[str] | None = None, *, results: list | None = N
 
 
 def _cmd(args: argparse.Namespace) -> int:
-    mode = _PROOFS if args.proofs else (_CAMPAIGN if args.campaign else _SIMULATION)
+    mode = _PROOFS if args.proofs else (_CAMPAIGN if args.campaign else (_ZOH if args.zoh else _SIMULATION))
     _OPTIONS.check(args, mode)
+    if args.zoh:
+        from ..simulation.bench_zoh import format_zoh_bench
+
+        kw = {k: getattr(args, k) for k in ("samples", "seed", "variant", "period") if getattr(args, k) is not None}
+        zb = run_zoh_bench(**kw)
+        print(json.dumps(zb.to_dict(), indent=2) if args.json else format_zoh_bench(zb))
+        return 0
     if args.campaign:
         from ..simulation.bench_campaign import format_campaign_bench
 
@@ -129,6 +144,9 @@ def add_cli(sub: argparse._SubParsersAction) -> None:
         "--campaign", action="store_true", help="instead: the Monte Carlo campaign on the plain and the fast engine"
     )
     mode.add_argument(
+        "--zoh", action="store_true", help="instead: the zero-order-hold simulation of compare, numpy and fast kernel"
+    )
+    mode.add_argument(
         "--proofs", action="store_true", help="instead: seconds per proof (z3, cvc5), every obligation verify runs"
     )
 
@@ -145,16 +163,19 @@ def add_cli(sub: argparse._SubParsersAction) -> None:
         help="robots compared with the tight reference (1 to 16)")  # fmt: skip
     add(g, sim, "--accuracy-horizon", type=float, metavar="SECONDS", shown=f"{_SIM['accuracy_horizon']:g}",
         help="simulated seconds of the fast ways' accuracy runs on the subset")  # fmt: skip
-    add(g, (_SIMULATION, _CAMPAIGN), "--seed", type=int, shown=_SIM["seed"],
+    add(g, (_SIMULATION, _CAMPAIGN, _ZOH), "--seed", type=int, shown=_SIM["seed"],
         help="seed of the random initial poses (x, y uniform in [-1, 1] m, theta in [-pi, pi]); with --campaign "
-        "the campaign seed")  # fmt: skip
+        f"the campaign seed; with --zoh the compare seed (default {_ZH['seed']})")  # fmt: skip
     add(g, (_SIMULATION, _CAMPAIGN), "--threads", type=int, metavar="T", shown="all cores numba sees",
         help="numba threads of the fast kernel")  # fmt: skip
     add(g, sim, "--no-bare", action="store_true", help="skip the plain_bare run")
 
     c = p.add_argument_group("--campaign")
-    add(c, (_CAMPAIGN,), "--samples", type=int, metavar="N", shown=_CMP["samples"], help="trajectories")
-    add(c, (_CAMPAIGN,), "--variant", choices=("derived", "printed"), shown=_CMP["variant"], help="law (15)")
+    add(c, (_CAMPAIGN, _ZOH), "--samples", type=int, metavar="N", shown=f"{_CMP['samples']}; --zoh: {_ZH['samples']}",
+        help="trajectories")  # fmt: skip
+    add(c, (_CAMPAIGN, _ZOH), "--variant", choices=("derived", "printed"), shown=_CMP["variant"], help="law (15)")
+    z = p.add_argument_group("--zoh")
+    add(z, (_ZOH,), "--period", type=float, metavar="H", shown=f"{_ZH['period']:g}", help="control period (s)")
 
     q = p.add_argument_group("--proofs")
     add(q, (_PROOFS,), "--repeat", type=int, metavar="R", shown=_PRF["repeat"], help="runs per obligation (median)")
