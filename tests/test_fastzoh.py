@@ -1,12 +1,13 @@
 """The compiled zero-order-hold kernel against the numpy sampled simulator, case by case; engine selection.
 
 Tolerance: both paths do the same arithmetic in the same order (the numpy simulator's own reference arrays,
-the same RK4 hold formulas, the same statistics); only the elementary functions differ (libm's cos, sin,
-tanh, exp in the kernel, numpy's in the reference; the kernel's heading within a hold by angle addition), by
-an ulp or a few, and the contracting closed loop does not amplify that (measured: loads equal, IAE 4e-15,
-final errors 1.2e-13 relative).  RTOL = 1e-9 leaves room for another machine's libm and is far below any
-digit a table prints (3-4 significant digits); errors near 0 also get an absolute 1e-14 (m, rad).  Counts
-(samples over the limit, V increases, converged, diverged) and ``time_to_tol`` (a substep index) must be equal.
+the same RK4 hold formulas, the same statistics) with the same cos and sin; only tanh and exp differ (libm's
+in the kernel, numpy's SIMD versions in the reference), and only the etas of (15) use them, so law (9) must
+agree bit for bit and the construction to rounding, which the contracting closed loop does not amplify
+(measured: loads equal, IAE 5e-16, final errors 5e-14 relative).  RTOL = 1e-9 leaves room for another
+machine's libm and is far below any digit a table prints (3-4 significant digits); errors near 0 also get an
+absolute 1e-14 (m, rad).  Counts (samples over the limit, V increases, converged, diverged) and ``time_to_tol``
+(a substep index) must be equal.
 """
 
 from __future__ import annotations
@@ -49,22 +50,38 @@ def assert_same_runs(a, b):
     assert (b.h, b.delta, b.substeps, b.n_samples) == (a.h, a.delta, a.substeps, a.n_samples)
 
 
+#: Constant gains of law (9) in the tests: gentle, brisk, and too high for 50 ms (those runs diverge).
+EQ9_GAINS = ((2.0, 2.0, 2.0), (20.0, 20.0, 5.0), (200.0, 200.0, 200.0))
+
+
 def _mc(law, base, period, noise=0.0, n=6):
     cases = scenario_cases("montecarlo", samples=n, seed=3, horizon=2.0)
+    gains = [None] * n
+    if law.startswith("eq9"):
+        cases, gains = [c for _ in EQ9_GAINS for c in cases], [g for g in EQ9_GAINS for _ in range(n)]
     sub = compare.default_substeps(period)
     kw = dict(period=period, noise=noise, lag=0.0, seed=3, base=base, substeps=sub, desc=None, record_every=5)
-    a, _ = compare._simulate(law, cases, [None] * n, engine="numpy", **kw)
-    b, _ = compare._simulate(law, cases, [None] * n, engine="fast", **kw)
+    a, _ = compare._simulate(law, cases, gains, engine="numpy", **kw)
+    b, _ = compare._simulate(law, cases, gains, engine="fast", **kw)
     return a, b
 
 
+LAWS = [("derived", "paper"), ("printed", "paper"), ("derived", "kiwi")]
+LAWS += [("eq9-clip", "paper"), ("eq9-scale", "paper"), ("eq9-clip", "kiwi"), ("eq9-scale", "kiwi")]
+
+
 @pytest.mark.parametrize("period", [1e-2, 2.5e-3, 5e-2])  # 2.5 ms: 3 substeps of 0.833 ms (not a multiple of 1 ms)
-@pytest.mark.parametrize("law,base", [("derived", "paper"), ("printed", "paper"), ("derived", "kiwi")])
+@pytest.mark.parametrize("law,base", LAWS)
 def test_kernel_matches_numpy_on_monte_carlo_draws(law, base, period):
-    """Monte Carlo draws (a reference, V, d, k_t and etas per robot), paper robot and a kiwi base per robot."""
+    """Monte Carlo draws (a reference, V, d, k_t and etas per robot), paper robot and a kiwi base per robot;
+    law (9) at three gains."""
     a, b = _mc(law, base, period)
     assert_same_runs(a, b)
     assert np.all(a.iae > 0) and np.all(a.max_load > 0.05)  # the robots were driven: errors and loads were tracked
+    if law.startswith("eq9"):  # law (9) uses cos and sin only, the same bits on both paths: bit for bit
+        for f in FLOATS + EXACT + ("max_lyapunov_increase_rel", "x_e", "y_e", "theta_e", "load", "command_load"):
+            np.testing.assert_array_equal(getattr(b, f), getattr(a, f), err_msg=f)
+        assert (a.slip_max > 0).any() == (law == "eq9-clip")  # clipped wheel speeds are inconsistent: slip
 
 
 @pytest.mark.parametrize("period", [1e-2, 3e-3])
@@ -105,14 +122,22 @@ def test_a_robot_alone_equals_the_robot_in_its_batch():
         assert getattr(alone, f)[0] == getattr(batch, f)[4], f
 
 
-def test_auto_picks_the_kernel_for_the_construction_and_numpy_for_the_rest():
-    """engine.simulate_sampled: fast for eq. (15); numpy (with the reason) for law (9) and for a motor lag."""
+class _HalfClip(ConstantGainLaw):
+    """A law the kernel does not know (a subclass: its __call__ may differ)."""
+
+
+def test_auto_picks_the_kernel_for_its_laws_and_numpy_for_the_rest():
+    """engine.simulate_sampled: fast for eq. (15) and law (9); numpy (with the reason) for another law and for
+    a motor lag."""
     law = ConstructionLaw("derived", V=2.0, d=0.7, kt=KT)
     fast = simulate_sampled(sec4_reference(), POSE0, law, kt=KT, h=0.05, T=0.5)
     assert fast.engine == "fast" and fast.engine_note is None and math.isnan(fast.law_seconds)
-    clip = ConstantGainLaw("clip", kx=2.0, ky=2.0, k_theta=2.0, kt=KT, limit=WheelLimit.paper(2.0, 0.7))
-    res = simulate_sampled(sec4_reference(), POSE0, clip, kt=KT, h=0.05, T=0.5)
-    assert res.engine == "numpy" and "eq9-clip" in res.engine_note and "ConstantGainLaw" in res.engine_note
+    gains = dict(kx=2.0, ky=2.0, k_theta=2.0, kt=KT, limit=WheelLimit.paper(2.0, 0.7))
+    assert simulate_sampled(sec4_reference(), POSE0, ConstantGainLaw("clip", **gains), kt=KT, h=0.05, T=0.5).engine == (
+        "fast"
+    )
+    res = simulate_sampled(sec4_reference(), POSE0, _HalfClip("clip", **gains), kt=KT, h=0.05, T=0.5)
+    assert res.engine == "numpy" and "eq9-clip" in res.engine_note and "_HalfClip" in res.engine_note
     lagged = simulate_sampled(sec4_reference(), POSE0, law, kt=KT, h=0.05, T=0.5, lag=0.05)
     assert lagged.engine == "numpy" and "lag" in lagged.engine_note
     with pytest.raises(ValueError, match="engine 'fast' cannot run this: a motor lag"):
@@ -136,12 +161,15 @@ def test_both_paths_refuse_bad_input_with_the_same_message():
 
 
 def test_comparison_rows_agree_between_engines():
-    """compare.run_rows on Monte Carlo draws: every number of every row within RTOL (timings aside)."""
-    kw = dict(samples=4, seed=1, horizon=2.0, period=0.02, gains=[(2.0, 2.0, 2.0)])
-    laws = ["derived", "printed", "eq9-scale"]
+    """compare.run_rows on Monte Carlo draws: every number of every row within RTOL (timings aside); a motor
+    lag runs on numpy and the rows say why."""
+    kw = dict(samples=4, seed=1, horizon=2.0, period=0.02, gains=[(2.0, 2.0, 2.0), (50.0, 50.0, 50.0)])
+    laws = ["derived", "printed", "eq9-scale", "eq9-clip"]
     a = compare.run_rows("montecarlo", laws, engine="numpy", **kw)
     b = compare.run_rows("montecarlo", laws, engine="auto", **kw)
-    assert [r.engine for r in b] == ["fast", "fast", "numpy"] and b[2].engine_note.startswith("numpy path")
+    assert {r.engine for r in b} == {"fast"} and {r.engine for r in a} == {"numpy"}
+    lagged = compare.run_rows("montecarlo", ["derived"], lag=0.05, **kw)
+    assert lagged[0].engine == "numpy" and "motor lag" in lagged[0].engine_note
     skip = {"seconds_per_step", "seconds_per_step_batch", "wall_seconds", "engine", "engine_note"}
     for ra, rb in zip(a, b, strict=True):
         da, db = ra.to_dict(), rb.to_dict()
