@@ -29,6 +29,7 @@ the cut are Filippov solutions, which the paper's argument does not cover).  Sin
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -146,7 +147,20 @@ def derive_error_dynamics() -> ErrorDynamicsDerivation:
     With ``p = (x, y, theta)`` and ``p_r = (x_r, y_r, theta_r)`` functions of time,
     ``d/dt e = d/dt [R(theta)^T (p_r - p)]`` where ``pdot = R(theta) u`` (1) and ``p_rdot = R(theta_r) u_r`` (4).
     The reference pose is then eliminated by ``p_r = p + R(theta) e`` (the inverse of (6)).
+
+    The derivation (about a second of sympy) is done once per process and each call gets its own copies;
+    eq. (7) as printed (:func:`printed_error_dynamics`) is read and compared with it on every call.
     """
+    s, errors, derived_pose, derived = _derivation()
+    derived = derived.as_mutable()
+    printed = printed_error_dynamics(s)
+    difference = (derived - printed).applyfunc(lambda e: sp.simplify(sp.expand_trig(e)))
+    return ErrorDynamicsDerivation(s, errors.as_mutable(), derived_pose.as_mutable(), derived, printed, difference)
+
+
+@functools.cache
+def _derivation() -> tuple[ErrorSymbols, sp.ImmutableMatrix, sp.ImmutableMatrix, sp.ImmutableMatrix]:
+    """The part of :func:`derive_error_dynamics` that depends on eq. (1), (4), (6) only (immutable, cached)."""
     s = error_symbols()
     t = sp.Symbol("t", real=True)
     fx, fy, fth, fxr, fyr, fthr = (sp.Function(n, real=True)(t) for n in ("x", "y", "theta", "x_r", "y_r", "theta_r"))
@@ -168,9 +182,7 @@ def derive_error_dynamics() -> ErrorDynamicsDerivation:
     elim = {s.x_r: back[0], s.y_r: back[1], s.theta_r: back[2]}
     derived = sp.simplify(sp.expand_trig(derived_pose.subs(elim)))
     derived = derived.applyfunc(lambda e: sp.simplify(sp.trigsimp(e)))
-    printed = printed_error_dynamics(s)
-    difference = (derived - printed).applyfunc(lambda e: sp.simplify(sp.expand_trig(e)))
-    return ErrorDynamicsDerivation(s, errors, derived_pose, derived, printed, difference)
+    return s, sp.ImmutableMatrix(errors), sp.ImmutableMatrix(derived_pose), sp.ImmutableMatrix(derived)
 
 
 # --------------------------------------------------------------------------------------------------

@@ -233,7 +233,7 @@ class VddotDerivation:
     """d/dt Vdot along the closed loop with time-varying gains k_x(t), k_y(t), k_theta(t) (k_t constant).
 
     Barbalat's lemma needs Vdot uniformly continuous; a bounded Vddot suffices.  ``depends_on`` lists the
-    signals Vddot contains: they must be bounded (errors are, since V(t) <= V(0)).
+    signals Vddot contains: they must be bounded (errors are, since V(t) <= V(0)).  ``vddot`` is expanded.
     """
 
     vddot: sp.Expr
@@ -268,7 +268,8 @@ def derive_vddot() -> VddotDerivation:
         elif isinstance(a, sp.core.function.AppliedUndef):
             atoms.add(a.func.__name__)
     atoms |= {str(x) for x in vdd.free_symbols if x != t}
-    return VddotDerivation(sp.simplify(vdd), tuple(sorted(atoms)))
+    # expanded, not simplified: nothing reads a simplified form, and simplify took seconds (trigsimp)
+    return VddotDerivation(sp.expand(vdd), tuple(sorted(atoms)))
 
 
 @dataclass(frozen=True)
