@@ -90,43 +90,59 @@ def _power_exponent(e: z3.ExprRef) -> int:
     return exp.numerator_as_long()
 
 
+_NUMERAL, _CONSTANT, _COMPOUND = 0, 1, 2  # what a distinct term is, for _walk
+
+
 def _walk(roots: Sequence[z3.ExprRef]) -> tuple[list[z3.ExprRef], dict[int, int], dict[str, z3.ExprRef]]:
-    """Post-order of the distinct compound subterms, their reference counts, and the free constants by name."""
+    """Post-order of the distinct compound subterms, their reference counts, and the free constants by name.
+
+    Each distinct term (by z3's id) is classified once; a repeated visit of a shared subterm only counts it.
+    """
     order: list[z3.ExprRef] = []
     refs: dict[int, int] = {}
     consts: dict[str, z3.ExprRef] = {}
-    seen: set[int] = set()
+    kind_of: dict[int, int] = {}
     stack: list[tuple[z3.ExprRef, bool]] = [(r, False) for r in reversed(roots)]
     while stack:
         e, done = stack.pop()
-        if not z3.is_app(e):
-            raise TypeError(f"quantifiers and bound variables cannot be exported; got {e}")
-        if z3.is_rational_value(e) or e.decl().kind() in _CONSTS:
-            continue
-        if e.decl().kind() == z3.Z3_OP_UNINTERPRETED:
-            if e.num_args() != 0:
-                raise TypeError(f"only constants (no uninterpreted functions) can be exported; got {e}")
-            name = e.decl().name()
-            if name in consts and not consts[name].eq(e):
-                raise ValueError(f"two different constants are both named {name!r}")
-            consts[name] = e
-            _sort(e)
-            continue
-        key = e.get_id()
         if done:
             order.append(e)
             continue
-        refs[key] = refs.get(key, 0) + 1
-        if key in seen:
-            continue
-        seen.add(key)
-        kind = e.decl().kind()
-        if kind not in _OPS and kind != z3.Z3_OP_POWER:
-            raise TypeError(f"operator {e.decl().name()!r} has no standard SMT-LIB real-arithmetic form (in {e})")
-        stack.append((e, True))
-        for c in reversed(e.children()):
-            stack.append((c, False))
+        key = e.get_id()
+        cls = kind_of.get(key)
+        if cls is None:
+            cls = kind_of[key] = _classify(e, consts)
+            if cls == _COMPOUND:
+                refs[key] = 1
+                stack.append((e, True))
+                for c in reversed(e.children()):
+                    stack.append((c, False))
+        elif cls == _COMPOUND:
+            refs[key] += 1
     return order, refs, consts
+
+
+def _classify(e: z3.ExprRef, consts: dict[str, z3.ExprRef]) -> int:
+    """A numeral or true/false, a free constant (recorded in ``consts``), or a compound term of the fragment."""
+    if not z3.is_app(e):
+        raise TypeError(f"quantifiers and bound variables cannot be exported; got {e}")
+    if z3.is_rational_value(e):
+        return _NUMERAL
+    kind = e.decl().kind()
+    if kind in _CONSTS:
+        return _NUMERAL
+    if kind == z3.Z3_OP_UNINTERPRETED:
+        if e.num_args() != 0:
+            raise TypeError(f"only constants (no uninterpreted functions) can be exported; got {e}")
+        name = e.decl().name()
+        if name in consts and not consts[name].eq(e):
+            raise ValueError(f"two different constants are both named {name!r}")
+        consts[name] = e
+        _sort(e)
+        return _CONSTANT
+    if kind not in _OPS and kind != z3.Z3_OP_POWER:
+        raise TypeError(f"operator {e.decl().name()!r} has no standard SMT-LIB real-arithmetic form (in {e})")
+    return _COMPOUND
 
 
 def free_constants(*formulas: z3.ExprRef) -> dict[str, z3.ExprRef]:
@@ -198,15 +214,19 @@ def to_smtlib(
     defs: list[str] = []
     root_ids = {r.get_id() for r in roots}
 
+    leaf: dict[int, str] = {}  # numerals, true/false and constants, printed once each
+
     def show(e: z3.ExprRef) -> str:
-        if z3.is_rational_value(e):
-            return _numeral(e)
-        kind = e.decl().kind()
-        if kind in _CONSTS:
-            return _CONSTS[kind]
-        if kind == z3.Z3_OP_UNINTERPRETED:
-            return _symbol(e.decl().name())
-        return text[e.get_id()]
+        key = e.get_id()
+        if key in text:
+            return text[key]
+        if key not in leaf:
+            if z3.is_rational_value(e):
+                leaf[key] = _numeral(e)
+            else:
+                kind = e.decl().kind()
+                leaf[key] = _CONSTS[kind] if kind in _CONSTS else _symbol(e.decl().name())
+        return leaf[key]
 
     for e in order:
         kind = e.decl().kind()
