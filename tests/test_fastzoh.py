@@ -54,13 +54,13 @@ def assert_same_runs(a, b):
 EQ9_GAINS = ((2.0, 2.0, 2.0), (20.0, 20.0, 5.0), (200.0, 200.0, 200.0))
 
 
-def _mc(law, base, period, noise=0.0, n=6):
+def _mc(law, base, period, noise=0.0, n=6, lag=0.0):
     cases = scenario_cases("montecarlo", samples=n, seed=3, horizon=2.0)
     gains = [None] * n
     if law.startswith("eq9"):
         cases, gains = [c for _ in EQ9_GAINS for c in cases], [g for g in EQ9_GAINS for _ in range(n)]
     sub = compare.default_substeps(period)
-    kw = dict(period=period, noise=noise, lag=0.0, seed=3, base=base, substeps=sub, desc=None, record_every=5)
+    kw = dict(period=period, noise=noise, lag=lag, seed=3, base=base, substeps=sub, desc=None, record_every=5)
     a, _ = compare._simulate(law, cases, gains, engine="numpy", **kw)
     b, _ = compare._simulate(law, cases, gains, engine="fast", **kw)
     return a, b
@@ -96,6 +96,18 @@ def test_kernel_matches_numpy_on_a_shared_mecanum_preset(period):
     assert_same_runs(a, b)
 
 
+@pytest.mark.parametrize("law,base", [("derived", "paper"), ("printed", "paper"), ("eq9-clip", "kiwi")])
+@pytest.mark.parametrize("lag,period", [(0.05, 1e-2), (3e-3, 2.5e-3)])
+def test_kernel_matches_numpy_under_a_motor_lag(law, base, lag, period):
+    """The first-order motor lag tau dw/dt = w_cmd - w (exact within the hold; motors start at rest)."""
+    a, b = _mc(law, base, period, lag=lag)
+    assert_same_runs(a, b)
+    assert a.lag == b.lag == lag
+    if law.startswith("eq9"):
+        for f in FLOATS + EXACT + ("max_lyapunov_increase_rel", "x_e", "load"):
+            np.testing.assert_array_equal(getattr(b, f), getattr(a, f), err_msg=f)
+
+
 def test_kernel_matches_numpy_under_pose_noise():
     """The same per-robot noise streams (SeedSequence(seed, spawn_key=(case index,))) on both paths."""
     a, b = _mc("derived", "paper", 1e-2, noise=1e-3)
@@ -127,8 +139,8 @@ class _HalfClip(ConstantGainLaw):
 
 
 def test_auto_picks_the_kernel_for_its_laws_and_numpy_for_the_rest():
-    """engine.simulate_sampled: fast for eq. (15) and law (9); numpy (with the reason) for another law and for
-    a motor lag."""
+    """engine.simulate_sampled: fast for eq. (15) and law (9), with or without a motor lag; numpy (with the
+    reason) for another law."""
     law = ConstructionLaw("derived", V=2.0, d=0.7, kt=KT)
     fast = simulate_sampled(sec4_reference(), POSE0, law, kt=KT, h=0.05, T=0.5)
     assert fast.engine == "fast" and fast.engine_note is None and math.isnan(fast.law_seconds)
@@ -139,9 +151,9 @@ def test_auto_picks_the_kernel_for_its_laws_and_numpy_for_the_rest():
     res = simulate_sampled(sec4_reference(), POSE0, _HalfClip("clip", **gains), kt=KT, h=0.05, T=0.5)
     assert res.engine == "numpy" and "eq9-clip" in res.engine_note and "_HalfClip" in res.engine_note
     lagged = simulate_sampled(sec4_reference(), POSE0, law, kt=KT, h=0.05, T=0.5, lag=0.05)
-    assert lagged.engine == "numpy" and "lag" in lagged.engine_note
-    with pytest.raises(ValueError, match="engine 'fast' cannot run this: a motor lag"):
-        simulate_sampled(sec4_reference(), POSE0, law, kt=KT, h=0.05, T=0.5, lag=0.05, engine="fast")
+    assert lagged.engine == "fast" and lagged.lag == 0.05
+    with pytest.raises(ValueError, match="engine 'fast' cannot run this: the law 'eq9-clip' \\(_HalfClip\\)"):
+        simulate_sampled(sec4_reference(), POSE0, _HalfClip("clip", **gains), kt=KT, h=0.05, T=0.5, engine="fast")
     assert simulate_sampled(sec4_reference(), POSE0, law, kt=KT, h=0.05, T=0.5, engine="numpy").engine == "numpy"
     assert fast_zoh_reason(sec4_reference(), law) is None
 
@@ -161,15 +173,15 @@ def test_both_paths_refuse_bad_input_with_the_same_message():
 
 
 def test_comparison_rows_agree_between_engines():
-    """compare.run_rows on Monte Carlo draws: every number of every row within RTOL (timings aside); a motor
-    lag runs on numpy and the rows say why."""
+    """compare.run_rows on Monte Carlo draws: every number of every row within RTOL (timings aside), with and
+    without a motor lag."""
     kw = dict(samples=4, seed=1, horizon=2.0, period=0.02, gains=[(2.0, 2.0, 2.0), (50.0, 50.0, 50.0)])
     laws = ["derived", "printed", "eq9-scale", "eq9-clip"]
     a = compare.run_rows("montecarlo", laws, engine="numpy", **kw)
     b = compare.run_rows("montecarlo", laws, engine="auto", **kw)
     assert {r.engine for r in b} == {"fast"} and {r.engine for r in a} == {"numpy"}
-    lagged = compare.run_rows("montecarlo", ["derived"], lag=0.05, **kw)
-    assert lagged[0].engine == "numpy" and "motor lag" in lagged[0].engine_note
+    a += compare.run_rows("montecarlo", ["derived", "eq9-clip"], engine="numpy", lag=0.05, **kw)
+    b += compare.run_rows("montecarlo", ["derived", "eq9-clip"], engine="auto", lag=0.05, **kw)
     skip = {"seconds_per_step", "seconds_per_step_batch", "wall_seconds", "engine", "engine_note"}
     for ra, rb in zip(a, b, strict=True):
         da, db = ra.to_dict(), rb.to_dict()

@@ -4,7 +4,7 @@ Laws (:data:`LAWS`, :mod:`omniproof.model.baselines`, :mod:`omniproof.simulation
 ``printed`` (the construction of eq. 15), ``eq9-clip`` and ``eq9-scale`` (law 9 with constant gains, then
 per-wheel clipping or direction-keeping scaling), ``nmpc`` (casadi Opti + IPOPT).  Every law runs at a
 control period ``h`` with a zero-order hold (:func:`omniproof.simulation.sampled.simulate_sampled`, or its
-compiled twin :mod:`omniproof.simulation.fastzoh` for every law but nmpc, without a motor lag), on
+compiled twin :mod:`omniproof.simulation.fastzoh` for every law but nmpc), on
 the scenarios of :mod:`omniproof.simulation.scenarios`, on the paper's robot (``A = W(d)`` of eq. 2,
 ``V_i = V``) or the three-wheel kiwi base (``omniproof.OmniBase.kiwi(d, V)``: radius d, limit V).  On the
 kiwi base ``derived`` is the construction of Sec. 3.2 on its polytope by ray casting (``control(base=...)``),
@@ -386,7 +386,7 @@ def run_rows(
         Prefix of the progress bars (shown on a terminal only).
     engine : {"auto", "fast", "numpy"}
         The simulator (:func:`omniproof.simulation.engine.simulate_sampled`): ``"auto"`` runs every law but
-        ``nmpc`` on the compiled zero-order-hold kernel (without a motor lag) and the rest on numpy; each row
+        ``nmpc`` on the compiled zero-order-hold kernel and ``nmpc`` on numpy; each row
         says which (``engine``, ``engine_note``).  The rows agree to rounding, law (9) bit for bit
         (``tests/test_fastzoh.py``).
     """

@@ -19,7 +19,7 @@ Both compute the same trajectories and per-step statistics to rounding (``tests/
 compiled kernel (:func:`omniproof.simulation.fastzoh.simulate_sampled_fast`) when it can run the law (the
 construction (15), derived or printed, on the paper's robot or an :class:`~omniproof.OmniBase` of at most
 :data:`~omniproof.simulation.fastbatch.NWMAX` wheels, shipped etas; law (9) with constant gains, clipped or
-scaled; a SinusoidReference, no motor lag; pose noise is supported), else numpy with
+scaled; a SinusoidReference; pose noise and motor lag are supported), else numpy with
 ``SampledResult.engine_note`` saying why
 (``tests/test_fastzoh.py`` pins the two paths case by case).
 """
