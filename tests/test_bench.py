@@ -133,3 +133,22 @@ def test_bench_zoh_prints_both_paths_and_their_agreement(capsys):
     assert out["max_relative_difference"] < 1e-9  # the two paths agree (tests/test_fastzoh.py pins them)
     assert main(["bench", "--zoh", "--refine", "2"]) == 2
     assert "--refine applies to the simulation benchmark only, not to --zoh" in capsys.readouterr().err
+
+
+def test_bench_campaign_runs_both_engines_on_the_same_draws_and_reports_their_agreement(capsys):
+    """Issue 10, item 3: bench --campaign prints each engine's trajectories and robot-steps per second, ratio =
+    fast over plain, and the largest difference in any reported statistic (the two engines are pinned case by
+    case in tests/test_fastbatch.py, so every count and worst case must be equal here)."""
+    assert main(["bench", "--campaign", "--samples", "6", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["samples"] == 6 and out["seed"] == 2026
+    steps = round(out["horizon"] / out["dt"])
+    for name in ("plain", "fast"):
+        f = out[name]
+        assert f["trajectories_per_second"] > 0
+        assert math.isclose(f["robot_steps_per_second"], f["trajectories_per_second"] * steps, rel_tol=1e-6)
+    assert math.isclose(out["ratio"], out["fast"]["trajectories_per_second"] / out["plain"]["trajectories_per_second"])
+    assert out["counts_equal"] and out["worst_cases_equal"] and out["summary_equal"]
+    assert out["max_statistic_difference"] < 1e-9 and out["max_trajectory_difference"] < 1e-9
+    assert main(["bench", "--campaign", "--samples", "0"]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
