@@ -55,7 +55,7 @@ from ..model.base import OmniBase
 from ..model.controller import VARIANTS
 from ..model.error_model import tracking_errors_core
 from ..model.gains import kt_closed_form, kt_from_bound
-from ..model.references import SinusoidReference
+from ..model.references import SinusoidReference, random_reference
 from ..util import config
 from ..util.progress import progress
 from ..util.validate import check_choice, check_int, check_positive
@@ -430,19 +430,6 @@ def _draw(seed: int, index: int, kt_rule: str, kt_factor: float) -> Case:
     return _draw_any(seed, index, "derived", kt_rule, kt_factor, DT, 60.0, None)
 
 
-@functools.lru_cache(maxsize=16)
-def _base_rows(base: OmniBase) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``|(a_ix, a_iy)|_2``, ``|a_iw|`` and ``V_i`` as columns: the terms of SinusoidReference.load_bound(base=)."""
-    A, lim = base.matrix, base.limits
-    return np.hypot(A[:, 0], A[:, 1])[:, None], np.abs(A[:, 2])[:, None], lim[:, None]
-
-
-@functools.lru_cache(maxsize=16)
-def _lever(base: OmniBase) -> float:
-    """``float(base.kt_lever())`` (exact, by sympy: once per base, not once per trajectory)."""
-    return float(base.kt_lever())
-
-
 def _draw_any(seed, index, variant, kt_rule, kt_factor, dt, horizon, base) -> Case:
     """The random part of :func:`draw_case` (arguments validated there)."""
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
@@ -474,17 +461,7 @@ def _draw_any(seed, index, variant, kt_rule, kt_factor, dt, horizon, base) -> Ca
         raw = (math.sqrt(2.0) * np.hypot(S[0], S[1]) + np.array([d]) * S[2]) / np.array([V])
         ref = SinusoidReference(amp * (f * (1.0 - np.array([eps])) / raw)[None, :, None], freq, phase, offset)
     else:
-        # random_reference(rng, 1, base=base, eps=eps, ...) without its validation and with the base's rows
-        # prepared once (test_base_draw_equals_the_public_api_composition)
-        f = rng.uniform(lo_f, hi_f, size=1)
-        amp = rng.normal(size=(3, 1, 3))
-        freq = rng.uniform(lo_w, hi_w, size=(3, 1, 3))
-        phase = rng.uniform(0.0, 2.0 * math.pi, size=(3, 1, 3))
-        offset = 1.0 * rng.normal(size=(3, 1))
-        S = np.sum(np.abs(amp * freq), axis=-1)
-        hyp, aw, lim = _base_rows(base)
-        raw = ((hyp * np.hypot(S[0], S[1])[None, :] + aw * S[2][None, :]) / lim).max(axis=0)
-        ref = SinusoidReference(amp * (f * (1.0 - np.array([eps])) / raw)[None, :, None], freq, phase, offset)
+        ref = random_reference(rng, 1, base=base, eps=eps, n_terms=3, freq_range=(lo_w, hi_w), fill=(lo_f, hi_f))
     r = logu(*RANGES["position_error"][:2])
     phi = float(rng.uniform(0.0, 2.0 * math.pi))
     xe, ye = r * math.cos(phi), r * math.sin(phi)
@@ -498,7 +475,7 @@ def _draw_any(seed, index, variant, kt_rule, kt_factor, dt, horizon, base) -> Ca
     pose0 = (float(s0.x_r[0]) - (c * xe - s * ye), float(s0.y_r[0]) - (s * xe + c * ye), th)
     e = tracking_errors_core(np.array([pose0[0]]), np.array([pose0[1]]), np.array([th]), s0.x_r, s0.y_r, s0.theta_r)
     errors0 = (float(e.x_e[0]), float(e.y_e[0]), float(e.theta_e[0]))
-    lever = d if base is None else _lever(base)
+    lever = d if base is None else float(base.kt_lever())  # kt_lever: cached per base
     kt = kt_factor * _kt(kt_rule, errors0, lever, eps, alpha, mu)
     e1, e2, e3 = ETA_COMBOS[index % len(ETA_COMBOS)]
     return Case(
